@@ -49,7 +49,7 @@ TEMPERATURE_OFFSET_MAX = 50.0
 _EXPONENT = G0 / (R_AIR * LAPSE)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def isa_temperature(altitude, temperature_offset=0.0):
     """Static temperature [K] at geopotential ``altitude`` [m], ISA + ``temperature_offset`` [K]."""
     if altitude < H_TROPOPAUSE:
@@ -57,7 +57,7 @@ def isa_temperature(altitude, temperature_offset=0.0):
     return T_TROPOPAUSE + temperature_offset
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def isa_pressure(altitude):
     """Static pressure [Pa] at geopotential ``altitude`` [m] (independent of the offset)."""
     if altitude < H_TROPOPAUSE:
@@ -65,13 +65,13 @@ def isa_pressure(altitude):
     return P_TROPOPAUSE * math.exp(-G0 * (altitude - H_TROPOPAUSE) / (R_AIR * T_TROPOPAUSE))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def isa_density(altitude, temperature_offset=0.0):
     """Density [kg/m³] at geopotential ``altitude`` [m], ISA + ``temperature_offset`` [K]."""
     return isa_pressure(altitude) / (R_AIR * isa_temperature(altitude, temperature_offset))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def isa_state(altitude, temperature_offset=0.0):
     """(temperature [K], pressure [Pa], density [kg/m³], speed of sound [m/s]) at ``altitude``."""
     t = isa_temperature(altitude, temperature_offset)

@@ -337,13 +337,13 @@ def kinetic_energy(params, omega_pt):
     return 0.5 * params[P_J_EQ] * omega_pt * omega_pt
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def speed_from_energy(params, energy):
     """Power-turbine speed Ω_pt [rad/s] from the rotating kinetic energy [J]."""
     return math.sqrt(2.0 * max(energy, 0.0) / params[P_J_EQ])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def power_balance(params, omega_pt, shaft_power, q_upper, q_lower, q_prop):
     """Power flows at one instant.
 
@@ -372,13 +372,13 @@ def power_balance(params, omega_pt, shaft_power, q_upper, q_lower, q_prop):
     return shaft_power - p_aero - p_loss - p_acc, p_aero, p_loss, p_acc
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def demanded_power(params, p_aero):
     """Helicopter demanded power HPA at the engine shaft [W] for an aerodynamic power [W]."""
     return p_aero / params[P_ETA] + params[P_ACC]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def rate_limit(previous, target, max_rate, dt):
     """Move from ``previous`` toward ``target`` by at most ``max_rate·dt``."""
     step = max_rate * dt
@@ -392,7 +392,7 @@ def rate_limit(previous, target, max_rate, dt):
 # ------------------------------------------------------------------------------ torsional
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _chain_slots(params):
     """Unknown indices of the torsional step: (n, pt, hub, shaft, blade, lag, prop, prop_shaft),
     −1 for a freedom the drivetrain has not."""
@@ -407,7 +407,7 @@ def _chain_slots(params):
     return n, 0, 1, 2, blade, lag, prop, prop_shaft
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def torsional_energy(params, state):
     """Kinetic energy of every inertia and potential energy of every spring [J]."""
     e = params[P_J_PT] * state[S_PT_SPEED] ** 2 + params[P_J_HUB] * state[S_HUB_SPEED] ** 2
@@ -421,7 +421,7 @@ def torsional_energy(params, state):
     return 0.5 * e
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def torsional_equilibrium(params, state, omega_pt, q_rotor, q_prop):
     """Put the torsional drivetrain in steady rotation at ω_pt carrying the rotors' and the
     propeller's aerodynamic torques (every shaft twisted to carry its load); its energy in
@@ -502,7 +502,7 @@ def torsional_rates(
     return rate
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def torsional_step(params, state, h, q_engine, p_acc_torque, q_rotor, omega_rotor, q_prop,
                    omega_prop, matrix, scratch):  # fmt: skip
     """Advance the torsional drivetrain over a step ``h`` by the implicit midpoint rule.

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numba
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def bracket(xs, x):
     """Index i and weight w with x = (1−w)·xs[i] + w·xs[i+1], held at the ends of the table.
 
@@ -26,7 +26,7 @@ def bracket(xs, x):
     return lo, (x - xs[lo]) / (xs[hi] - xs[lo])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def interp1(x, xs, ys):
     """Piecewise-linear interpolation of the table (xs, ys) at x, held constant outside."""
     i, w = bracket(xs, x)

@@ -11,7 +11,7 @@ from chase import sensors as M
 from chase.errors import ChaseError
 from chase.prediction.model import PowerPredictor
 from chase.signals import from_named_units
-from chase.sim.predictor import no_predictor, pack_predictor, predict_power
+from chase.sim.predictor import hidden_size, no_predictor, pack_predictor, predict_power
 from chase.units import KW
 
 INPUTS = ["forward_speed_cubed_m3ps3", "propeller_pitch_deg", "collective_deg", "altitude_m"]
@@ -56,7 +56,8 @@ def test_compiled_evaluation_equals_the_python_network_to_round_off():
     q = pack_predictor(m)
     rows = _sensed_rows(500)
     python = m.predict(rows[:, [M.NAMES.index(n) for n in INPUTS]])
-    compiled = np.array([predict_power(q, r)[0] for r in _on_the_bus(rows)]) / KW
+    hidden = np.zeros(hidden_size(q))
+    compiled = np.array([predict_power(q, r, hidden)[0] for r in _on_the_bus(rows)]) / KW
     assert np.max(np.abs(compiled - python)) < 1e-9 * np.max(np.abs(python))
 
 
@@ -81,7 +82,8 @@ def test_a_two_layer_network_evaluates_the_same_compiled_and_in_python():
     xn = (rows[:, [M.NAMES.index(n) for n in INPUTS]] - xc) / xh
     h2 = np.tanh(np.tanh(xn @ m.w1.T + m.b1) @ m.w_h2.T + m.b_h2)
     assert np.allclose(python, (h2 @ m.w2 + m.b2) * yh + yc, rtol=1e-12)
-    compiled = np.array([predict_power(q, r)[0] for r in _on_the_bus(rows)]) / KW
+    hidden = np.zeros(hidden_size(q))
+    compiled = np.array([predict_power(q, r, hidden)[0] for r in _on_the_bus(rows)]) / KW
     assert np.max(np.abs(compiled - python)) < 1e-9 * np.max(np.abs(python))
 
 
@@ -125,14 +127,14 @@ def test_envelope_flag_marks_inputs_outside_the_training_range():
     m = _model()
     q = pack_predictor(m)
     row = _sensed_rows(1)[0]
-    assert predict_power(q, _on_the_bus(row))[1] == 0.0
+    assert predict_power(q, _on_the_bus(row), np.zeros(hidden_size(q)))[1] == 0.0
     row[M.NAMES.index("altitude_m")] = 4000.5
-    assert predict_power(q, _on_the_bus(row))[1] == 1.0
+    assert predict_power(q, _on_the_bus(row), np.zeros(hidden_size(q)))[1] == 1.0
     assert m.outside_envelope(row[[M.NAMES.index(n) for n in INPUTS]])[0]
 
 
 def test_no_predictor_predicts_zero_and_never_flags():
-    assert predict_power(no_predictor(), _on_the_bus(_sensed_rows(1))[0]) == (0.0, 0.0)
+    assert predict_power(no_predictor(), _on_the_bus(_sensed_rows(1))[0], np.zeros(1)) == (0.0, 0.0)
 
 
 def test_model_file_round_trips(tmp_path):

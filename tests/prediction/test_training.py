@@ -139,7 +139,7 @@ def test_the_learning_curves_and_the_solver_record_go_with_the_model(small_datas
 
 def test_a_second_hidden_layer_is_trained_and_evaluated_in_the_loop(small_dataset):
     from chase.signals import from_named_units
-    from chase.sim.predictor import pack_predictor, predict_power
+    from chase.sim.predictor import hidden_size, pack_predictor, predict_power
     from chase.units import KW
 
     opts = TrainingOptions(hidden=6, hidden2=4, max_epochs=10)
@@ -149,7 +149,7 @@ def test_a_second_hidden_layer_is_trained_and_evaluated_in_the_loop(small_datase
     t = small_dataset.table.iloc[:50]
     q = pack_predictor(model)
     rows = from_named_units(t[list(_sensed())].to_numpy())  # the loop reads the bus's units
-    compiled = np.array([predict_power(q, row)[0] for row in rows]) / KW
+    compiled = np.array([predict_power(q, row, np.zeros(hidden_size(q)))[0] for row in rows]) / KW
     assert np.allclose(compiled, model.predict_table(t), rtol=1e-12, atol=1e-9)
 
 

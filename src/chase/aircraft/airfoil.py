@@ -54,7 +54,7 @@ MCRIT_OFFSET = (0.1 / 80.0) ** (1.0 / 3.0)
 CL_ROUND = 0.08
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def wrap_angle(a):
     """Angle wrapped into (−π, π] [rad]."""
     if a > PI or a <= -PI:
@@ -76,7 +76,7 @@ _A7 = -0.01440133699992423
 _A8 = 0.0024567191221945748
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def fast_atan2(y, x):
     """atan2(y, x) [rad] to within 6e-9 rad, about three times cheaper than ``math.atan2``."""
     ax = abs(x)
@@ -104,7 +104,7 @@ def fast_atan2(y, x):
     return r
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def smoothstep(t):
     """0 for t ≤ 0, 1 for t ≥ 1, C¹ cubic in between."""
     if t <= 0.0:
@@ -114,7 +114,7 @@ def smoothstep(t):
     return t * t * (3.0 - 2.0 * t)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def smoothstep_slope(t):
     """d smoothstep / dt."""
     if t <= 0.0 or t >= 1.0:
@@ -122,7 +122,7 @@ def smoothstep_slope(t):
     return 6.0 * t * (1.0 - t)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def soft_limit(cl, clmax):
     """``cl`` limited to ±``clmax`` with a C¹ round-off of half-width ``CL_ROUND × clmax``.
 

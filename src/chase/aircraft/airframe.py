@@ -241,7 +241,7 @@ _HUB_SIGNATURE = (
 _LOAD_SIGNATURE = "void(float64[::1], int64, float64, float64, float64, float64, float64, float64)"
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _warm(value, limit):
     """A previous call's solution as a start: used if finite and within ``limit``, else 0."""
     if math.isfinite(value) and abs(value) < limit:
@@ -249,7 +249,7 @@ def _warm(value, limit):
     return 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def surface_coefficients(alpha, slope, cd0, k_ind, stall, cd90):
     """Lift and drag coefficients of a tail surface at any angle of attack [rad].
 
@@ -269,7 +269,7 @@ def surface_coefficients(alpha, slope, cd0, k_ind, stall, cd90):
     return (1.0 - w) * cl_att + w * cl_fp, (1.0 - w) * cd_att + w * cd_fp
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _wake_immersion(depth, aft, tan_chi, radius):
     """Fraction 0…1 of a surface (depth, aft distance [m]) inside the skewed rotor wake."""
     if depth <= 0.0:
@@ -304,7 +304,7 @@ def _add_load(out, comp, fx, fy, fz, mx, my, mz):
     out[b + 5] = mz
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _lifting_surface(
     p, rho, u, v, w, pr, qr, rr, pos, x_axis_plane_y, w_wake, alpha_ctrl, coeffs, out, comp
 ):
@@ -353,7 +353,7 @@ def _lifting_surface(
     _add_load(out, comp, fx, fy, fz, ry * fz - rz * fy, rz * fx - rx * fz, rx * fy - ry * fx)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def aircraft_derivative(state, controls, rotor_speed, rho, speed_of_sound, params, xdot, out):
     """State derivative of the coaxial compound helicopter (see the module docstring)."""
     p = params

@@ -86,13 +86,13 @@ PI = math.pi
 V_FLOOR = 1e-6
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def epsilon(d, cos_chi):
     """Eq. 2 factor ε(d, χ) for a signed distance ``d`` [R] below the disk (negative: above)."""
     return 1.0 + d / math.sqrt(cos_chi * cos_chi + d * d)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def circle_overlap(r2, s):
     """Area of the unit circle overlapped by a circle of radius ``r2`` at centre distance ``s``.
 
@@ -127,7 +127,7 @@ def circle_overlap(r2, s):
     return area / PI, (a1 * c1 + a2 * c2) / area
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def interference(d, mu_u, lam_tot_u, lam_i_u, mu_l, lam_tot_l, lam_i_l):
     """Interference factors of a coaxial pair (Eq. 2–3) and the overlap centroids.
 
@@ -194,7 +194,7 @@ VW_FULL_ABOVE = 3
 N_VW_TABLES = 4
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def elliptic_ke(m):
     """Complete elliptic integrals K(m), E(m) of parameter m = k² (arithmetic-geometric mean)."""
     a = 1.0
@@ -212,7 +212,7 @@ def elliptic_ke(m):
     return k, k * (1.0 - s)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def ring_velocity(rho, z):
     """Normal velocity of a unit vortex ring (radius 1, circulation 1) at radius ρ, height z.
 
@@ -225,7 +225,7 @@ def ring_velocity(rho, z):
     )
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def ring_stream(rho, z):
     """Azimuthal stream (vector-potential) function A_φ of the unit ring: flux = ∮ A_φ dl."""
     if rho < 1e-6:
@@ -238,7 +238,7 @@ def ring_stream(rho, z):
     return ((1.0 - 0.5 * m) * k - e) / (PI * math.sqrt(m) * math.sqrt(rho))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _arc_flux(xr, z, cx, ang0, ang1, tg, tw):
     """∫ A·dl of a unit ring centred at (xr, 0), height z, along the unit arc centred (cx, 0).
 
@@ -263,7 +263,7 @@ def _arc_flux(xr, z, cx, ang0, ang1, tg, tw):
     return total * half
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _region_flux(xr, z, xc, outside, tg, tw):
     """Flux of one unit ring through the unit disk (outside=False) or through the part of it
     outside the unit circle centred at (xc, 0) (outside=True)."""
@@ -290,7 +290,7 @@ def _region_flux(xr, z, xc, outside, tg, tw):
     return far + _arc_flux(xr, z, xc, th0, -th0, tg, tw)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def vortex_wake_mean(h, sin_chi, cos_chi, outside, tg, tw, sg, sw):
     """Mean normal velocity / (γ/2) over a unit disk at signed distance ``h`` below a uniformly
     loaded disk whose rigid cylindrical wake is skewed by χ (``h < 0``: above), over the whole
@@ -505,7 +505,7 @@ def biplane_factor(g: float, n: int = 400) -> float:
     return float(np.sum(w * v * weight) / np.sum(w * weight))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _table_at(p, base, u):
     x = u * (N_VW - 1)
     i = int(x)
@@ -515,7 +515,7 @@ def _table_at(p, base, u):
     return (1.0 - f) * p[base + i] + f * p[base + i + 1]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def mutual_interference(p, base, d, mu_u, lam_tot_u, lam_i_u, mu_l, lam_tot_l, lam_i_l):
     """Interference factors of a coaxial pair: the wake tube of Eq. 2–3 plus the vortex-wake
     induction outside it (module docstring), from the tables at ``p[base:]``.

@@ -31,7 +31,7 @@ K_SKEW = 15.0 * math.pi / 64.0
 V_MIN = 1e-4
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def gain_matrix(mu, lam_total, lam_induced, kappa):
     """The static gain matrix L of Eq. 1 as (L11, L12, L21, L22) (see the module docstring)."""
     # momentum mass flow with the induced part at its momentum (not κ-augmented) value, so that
@@ -51,7 +51,7 @@ def gain_matrix(mu, lam_total, lam_induced, kappa):
     return l11, l12, l21, l22
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def inflow_rates(lam0, lamc, ct, cm, mu, lam_total, lam_induced, kappa, omega):
     """Time derivatives of the two inflow states of one rotor.
 
@@ -85,7 +85,7 @@ def inflow_rates(lam0, lamc, ct, cm, mu, lam_total, lam_induced, kappa, omega):
     return omega * (ct - g0) / M0, omega * (cm - gc) / MC
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def steady_inflow(ct, cm, mu, lam_total, lam_induced, kappa):
     """Steady values ``(λ0, λc) = L (C_T, C_M)`` at the given flow (for initial guesses)."""
     l11, l12, l21, l22 = gain_matrix(mu, lam_total, lam_induced, kappa)

@@ -49,7 +49,7 @@ PL_THRUST, PL_H, PL_Y, PL_Q, PL_POWER, PL_LAMBDA, PL_RESIDUAL, PL_CT = range(8)
 N_PL = 8
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _sweep(p, mu, mu_z, lam, pitch, tip_mach):
     """One blade-element sweep at induced inflow λ.
 
@@ -102,7 +102,7 @@ def _sweep(p, mu, mu_z, lam, pitch, tip_mach):
     return t, hx, hy, q, dt, dhx, dhy, dq
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def momentum_thrust(mu, mu_z, lam):
     """Momentum-theory C_T and dC_T/dλi at induced inflow λi (with the turbulent-wake closure)."""
     a = mu_z + lam
@@ -115,13 +115,13 @@ def momentum_thrust(mu, mu_z, lam):
     return 2.0 * lam * vt, 2.0 * vt + 2.0 * lam * dv
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _momentum_residual(ct_be, dct_be, mu, mu_z, lam):
     ct_m, dct_m = momentum_thrust(mu, mu_z, lam)
     return ct_be - ct_m, dct_be - dct_m
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def propeller_loads(p, mu, mu_z, pitch, omega, rho, speed_of_sound, lam_start, res):
     """Loads of the propeller in its own frame.
 

@@ -86,14 +86,14 @@ N_RL = 16
 MAX_FLAP_STEP = 0.2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def flap_frequency_squared(p, omega):
     """ν² of the equivalent blade at rotor speed ``omega`` [rad/s] [-]."""
     e = p[P_R_HINGE]
     return 1.0 + 1.5 * e / (1.0 - e) + p[P_R_SPRING] / (p[P_R_IBETA] * omega * omega)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def solve3(a, b, c, d, e, f, g, h, i, r0, r1, r2):
     """Solve the 3×3 system [[a, b, c], [d, e, f], [g, h, i]] x = (r0, r1, r2) (Cramer)."""
     det = a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g)
@@ -103,7 +103,7 @@ def solve3(a, b, c, d, e, f, g, h, i, r0, r1, r2):
     return x0, x1, x2
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def rotor_loads(
     p,
     mu_x,

@@ -144,7 +144,7 @@ _T_REF = 288.15
 _P_REF = 101325.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _inlet_ratios(inputs):
     """θ2 = T2/288.15 K and δ2 = P2/101325 Pa (1 for a non-positive input)."""
     t2 = inputs[IN_INLET_TEMPERATURE_K]
@@ -154,7 +154,7 @@ def _inlet_ratios(inputs):
     return theta, delta
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def np_filter(params, state, np_meas):
     """The governor's Np: the measured Np through the filter sections in order (itself when
     there are none)."""
@@ -169,7 +169,7 @@ def np_filter(params, state, np_meas):
     return x
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _np_filter_reset(params, state, x):
     """Every filter section in steady state at the constant input ``x`` (each has unity gain at
     zero frequency, so each passes ``x`` on)."""
@@ -180,7 +180,7 @@ def _np_filter_reset(params, state, x):
         state[s1] = (params[c + 1] - params[c + 3]) * x + state[s1 + 1]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def controller_reset(params, ff_params, law, law_data, state, inputs, fuel_flow):
     """Put the controller in equilibrium at the operating point in ``inputs``.
 
@@ -207,7 +207,7 @@ def controller_reset(params, ff_params, law, law_data, state, inputs, fuel_flow)
     state[S_INITIALISED] = 1.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _fuel_limits(params, wf_previous, fuel_unlimited, selected, dt):
     """Fuel limits, the rate limit first, then the absolute minimum and maximum (which win).
 
@@ -239,7 +239,7 @@ def _fuel_limits(params, wf_previous, fuel_unlimited, selected, dt):
     return fuel, in_control, fuel_held
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def governor_step(params, ff_params, law, law_data, state, inputs, out):
     """The outer half of a sample: the feedforward, the governor on the filtered Np, the limiter
     loops and the min/max selection, the governor's anti-windup.
@@ -338,7 +338,7 @@ def governor_step(params, ff_params, law, law_data, state, inputs, out):
     return demand, selected, wf_ff
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def fuel_loop_step(params, state, inputs, demand, selected, wf_ff, out):
     """The inner half of a sample: the Ṅg estimate, the fuel loop on the demand ``demand``
     [%/s] with the fuel feedforward ``wf_ff`` [kg/s], the fuel limits and the fuel integrator's

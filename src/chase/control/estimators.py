@@ -149,14 +149,14 @@ def estimator_taps(kind: str, *, design=None, **paper_options) -> np.ndarray:
 # --------------------------------------------------------------------------- kernels
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def fir_reset(state, buffer_index, value):
     """Fill the Ng history with ``value`` (a signal that has been constant for ever)."""
     for i in range(MAX_TAPS):
         state[buffer_index + i] = value
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def fir_push(state, buffer_index, coefficients, coefficient_index, ntaps, sample):
     """Push a new sample into the history and return the filter output.
 

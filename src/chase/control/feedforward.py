@@ -152,7 +152,7 @@ def pack_feedforward(
     return ff
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def scheduled_gain(ff_params, law, channel, altitude, speed):
     """K(H, Vx) = K0·a(H)·b(Vx) of law code ``law``, channel ``channel`` (``CH_NDOT``,
     ``CH_FUEL``) at ``altitude`` [m], ``speed`` [m/s]."""
@@ -170,7 +170,7 @@ def scheduled_gain(ff_params, law, channel, altitude, speed):
     return ff_params[blk + G_K0] * a * b
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def channel_signals(kind, inputs):
     """The signals of a law of kind ``kind`` (``KIND_*``) for its Ṅg and fuel channels."""
     if kind == KIND_COLLECTIVE:
@@ -182,7 +182,7 @@ def channel_signals(kind, inputs):
     return 0.0, 0.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def feedforward_reset(law, inputs, ff_params, law_data, state):
     """The law's own states (``S_LAW``) in equilibrium at ``inputs``: the load observer's in
     steady rotation, the consistent law's Ng G at its held value T_w·Ṅg_ff."""
@@ -200,7 +200,7 @@ def feedforward_reset(law, inputs, ff_params, law_data, state):
         state[S_LAW] = ff_params[F_LAW_PARAMS + N_LAW_PARAMS * law] * ndot
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def feedforward(law, inputs, ff_params, law_data, state, dt, advance):
     """Feedforward of law ``law`` into the Ṅg demand and into the fuel-flow command.
 

@@ -20,13 +20,13 @@ from __future__ import annotations
 import numba
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def integrate(integral, gain, sample_time, error):
     """Backward-Euler integrator step: I + Ki·ΔT·e."""
     return integral + gain * sample_time * error
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def filtered_derivative(previous, gain, filter_time, sample_time, value, previous_value):
     """Backward-Euler step of Kd·s/(Tf·s + 1) acting on ``value``.
 
@@ -46,7 +46,7 @@ def filtered_derivative(previous, gain, filter_time, sample_time, value, previou
     return (filter_time * previous + gain * (value - previous_value)) / (filter_time + sample_time)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def back_calculate(integral, coefficient, applied, unlimited):
     """Back-calculation anti-windup: I + (ΔT/Tt)·(applied − unlimited)."""
     return integral + coefficient * (applied - unlimited)

@@ -36,7 +36,7 @@ from chase.engine.gas import (
 )
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def inlet(t_amb, p_amb, flight_speed, recovery, gas):
     """Inlet face total state (T1, P1) and compressor-face pressure P2 = σ·P1.
 
@@ -62,7 +62,7 @@ def inlet(t_amb, p_amb, flight_speed, recovery, gas):
     return t1, p1, recovery * p1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def compress(t_in, pressure_ratio, efficiency, gas):
     """Compressor exit temperature [K] and specific work [J/kg] (air, far = 0)."""
     h_in = enthalpy(t_in, 0.0, gas)
@@ -72,7 +72,7 @@ def compress(t_in, pressure_ratio, efficiency, gas):
     return t_out, dh
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def burn(t3, w_air, fuel_flow, efficiency, lhv, gas):
     """Combustor exit (T4 [K], h4 [J/kg], far [-], W4 [kg/s], heat released [W]).
 
@@ -86,7 +86,7 @@ def burn(t3, w_air, fuel_flow, efficiency, lhv, gas):
     return t4, h4, far, w4, heat
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def mix(w1, h1, far1, w2, h2, far2, t_guess, gas):
     """Adiabatic mixing: (T [K], h [J/kg], far [-], W [kg/s]) of the mixed stream.
 
@@ -99,7 +99,7 @@ def mix(w1, h1, far1, w2, h2, far2, t_guess, gas):
     return temperature_from_enthalpy(h, far, gas, t_guess), h, far, w
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def expand(t_in, expansion_ratio, efficiency, far, gas):
     """Turbine exit temperature [K] and specific work [J/kg] for P_in/P_out = expansion_ratio."""
     h_in = enthalpy(t_in, far, gas)
@@ -109,14 +109,14 @@ def expand(t_in, expansion_ratio, efficiency, far, gas):
     return t_out, dh
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def duct_loss(w, t, p, design_loss, design_corrected_flow):
     """Fractional total-pressure loss ΔP/P of a duct, ∝ (W√T/P)² [-]."""
     q = w * math.sqrt(t) / p / design_corrected_flow
     return design_loss * q * q
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def exhaust_required_pressure(w8, t8, far, area, p_amb, gas):
     """Total pressure [Pa] needed to pass ``w8`` [kg/s] at ``t8`` [K] through ``area`` [m²] to
     ``p_amb`` [Pa], and the exit Mach number.

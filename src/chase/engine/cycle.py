@@ -170,7 +170,7 @@ from chase.engine.layout import (
 _PR_FLOOR = 1.0005  # smallest pressure ratio a map may return (extrapolation guard)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _bounded_efficiency(eta):
     if eta < 0.05:
         return 0.05
@@ -189,7 +189,7 @@ def _store(out, k, t, p, w, far, h):
     out[O_ST_H + k] = h
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _flag(condition):
     return 1.0 if condition else 0.0
 
@@ -214,7 +214,7 @@ def _turbine_map_point(
     return n_rel, n_map, w_c, pr, _bounded_efficiency(seta * k_eta * eta_map), flag
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def evaluate(ng, beta_c, beta_gt, beta_pt, fuel_flow, np_speed, t_amb, p_amb, mach, params, out):
     """Run the gas path once; fill ``out`` (see module docstring and :mod:`chase.engine.layout`).
 

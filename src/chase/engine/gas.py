@@ -104,7 +104,7 @@ _SB = np.concatenate(([0.0], B_KEROSENE[1:] / np.arange(1, 9)))
 _TZ_REF = T_REF / 1000.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _poly(c, x):
     """Σ c_i x^i (Horner)."""
     s = 0.0
@@ -113,19 +113,19 @@ def _poly(c, x):
     return s
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _hpoly(c, x):
     """Σ c_i x^(i+1)."""
     return x * _poly(c, x)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def fuel_fraction(far):
     """Fuel mass fraction of the mixture far/(1 + far) [-]."""
     return far / (1.0 + far)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def cp(temperature, far, gas):
     """Specific heat at constant pressure cp(T, far) [J/(kg·K)]."""
     if gas[G_MODE] == GAS_CONSTANT:
@@ -134,7 +134,7 @@ def cp(temperature, far, gas):
     return 1e3 * (_poly(A_AIR, tz) + fuel_fraction(far) * _poly(B_KEROSENE, tz))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def gas_constant(far, gas):
     """Specific gas constant R(far) [J/(kg·K)] of lean kerosene products (air at far = 0)."""
     if gas[G_MODE] == GAS_CONSTANT:
@@ -145,7 +145,7 @@ def gas_constant(far, gas):
     return R_UNIVERSAL * moles / (1.0 + far)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def enthalpy(temperature, far, gas):
     """Specific enthalpy h(T, far) − h(T_REF, far) [J/kg]."""
     if gas[G_MODE] == GAS_CONSTANT:
@@ -156,7 +156,7 @@ def enthalpy(temperature, far, gas):
     return 1e6 * (ha + fuel_fraction(far) * hb)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def entropy_function(temperature, far, gas):
     """Entropy function φ(T, far) = ∫ cp/T dT (from 1000 K) [J/(kg·K)]."""
     if gas[G_MODE] == GAS_CONSTANT:
@@ -168,7 +168,7 @@ def entropy_function(temperature, far, gas):
     return 1e3 * (sa + fuel_fraction(far) * sb)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def gamma(temperature, far, gas):
     """Ratio of specific heats γ = cp/(cp − R) [-]."""
     c = cp(temperature, far, gas)
@@ -177,7 +177,7 @@ def gamma(temperature, far, gas):
 
 # one signature, so that the enthalpy and the entropy inversions share one compiled version
 # (called with a constant ``of_entropy``, numba would otherwise compile one for each)
-@numba.njit("float64(float64, float64, float64[::1], float64, boolean)", cache=True)
+@numba.njit("float64(float64, float64, float64[::1], float64, boolean)", cache=True, _nrt=False)
 def _newton_temperature(value, far, gas, guess, of_entropy):
     """Temperature [K] at which the enthalpy (``of_entropy`` False) or the entropy function
     (True) of the gas equals ``value``: Newton's method on T, whose derivatives are cp and
@@ -200,7 +200,7 @@ def _newton_temperature(value, far, gas, guess, of_entropy):
     return t
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def temperature_from_enthalpy(h, far, gas, guess):
     """Temperature [K] whose enthalpy is ``h`` [J/kg] (Newton, converged to ~1e-12 relative)."""
     if gas[G_MODE] == GAS_CONSTANT:
@@ -208,7 +208,7 @@ def temperature_from_enthalpy(h, far, gas, guess):
     return _newton_temperature(h, far, gas, guess, False)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def temperature_from_entropy(phi, far, gas, guess):
     """Temperature [K] whose entropy function is ``phi`` [J/(kg·K)] (Newton)."""
     if gas[G_MODE] == GAS_CONSTANT:
@@ -216,7 +216,7 @@ def temperature_from_entropy(phi, far, gas, guess):
     return _newton_temperature(phi, far, gas, guess, True)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def isentropic_temperature(t1, pressure_ratio, far, gas):
     """Temperature [K] after an isentropic change from ``t1`` [K] by ``pressure_ratio`` = p2/p1."""
     phi2 = entropy_function(t1, far, gas) + gas_constant(far, gas) * math.log(pressure_ratio)
@@ -224,7 +224,7 @@ def isentropic_temperature(t1, pressure_ratio, far, gas):
     return temperature_from_entropy(phi2, far, gas, guess)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def pressure_ratio_between(t1, t2, far, gas):
     """Isentropic pressure ratio p2/p1 between temperatures ``t1`` and ``t2`` [K] [-]."""
     return math.exp(

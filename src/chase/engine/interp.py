@@ -200,7 +200,7 @@ def _locate(p, offset, x, y):
     return i, j, hx, hy, t, u, dxe, dye, flag
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def table2d_eval(p, offset, iq, x, y):
     """Quantity ``iq`` of the 2-D block at ``offset``: (value, ∂/∂x, ∂/∂y, flag)."""
     nx = int(p[offset])
@@ -212,7 +212,7 @@ def table2d_eval(p, offset, iq, x, y):
     return v + vx * dxe + vy * dye, vx, vy, flag
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def table2d_eval3(p, offset, x, y):
     """Quantities 0, 1, 2 of a 2-D block at (x, y): (f0, f1, f2, flag)."""
     nx = int(p[offset])
@@ -231,7 +231,7 @@ def table2d_eval3(p, offset, x, y):
     )
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def table1d_eval(p, offset, x):
     """Value of the 1-D block at ``offset`` at ``x`` (held constant outside its range)."""
     n = int(p[offset])

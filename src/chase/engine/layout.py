@@ -239,7 +239,10 @@ W_SENS_WF = 19  #: J⁻¹ ∂(E1, E2, E3)/∂W_f, 3 values [s/kg]
 W_BASE_NG = 22  #: ω_g the map coordinates in the state were solved for [rad/s]
 W_BASE_WF = 23  #: W_f the map coordinates in the state were solved for [kg/s]
 W_SCRATCH = 32  #: start of an N_OUT scratch block for finite differences
-N_WORK = W_SCRATCH + N_OUT
+#: the finite-difference Jacobian of (E1, E2, E3) w.r.t. (β_c, β_gt, β_pt, ω_g, W_f), 3 × 5
+#: row-major
+W_JAC = W_SCRATCH + N_OUT
+N_WORK = W_JAC + 15
 
 # ------------------------------------------------------------------------------ steady
 #: the fifth steady equation: what is held fixed besides Np and the flight condition

@@ -86,7 +86,7 @@ _BETA_STEP_MAX = 0.1
 _CONTRACTION_REFRESH = 0.25
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def refresh_jacobian(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, work, out):
     """Forward-difference Jacobian of (E1, E2, E3) at ``state``; store its inverse J⁻¹ and the
     sensitivities J⁻¹ ∂r/∂ω_g and J⁻¹ ∂r/∂W_f of the predictor (5 extra evaluations).
@@ -95,7 +95,7 @@ def refresh_jacobian(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, wor
     the Jacobian is singular.
     """
     scratch = work[L.W_SCRATCH : L.W_SCRATCH + L.N_OUT]
-    jac = np.empty((3, 5))
+    jac = L.W_JAC
     h = params[L.P_FD_STEP]
     ng = state[L.S_NG]
     b0 = state[L.S_BETA_C]
@@ -119,13 +119,13 @@ def refresh_jacobian(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, wor
             step = h * fuel_flow
             x_wf += step
         evaluate(x_ng, x_b0, x_b1, x_b2, x_wf, np_speed, t_amb, p_amb, mach, params, scratch)
-        jac[0, j] = (scratch[L.O_E1] - out[L.O_E1]) / step
-        jac[1, j] = (scratch[L.O_E2] - out[L.O_E2]) / step
-        jac[2, j] = (scratch[L.O_E3] - out[L.O_E3]) / step
+        work[jac + j] = (scratch[L.O_E1] - out[L.O_E1]) / step
+        work[jac + 5 + j] = (scratch[L.O_E2] - out[L.O_E2]) / step
+        work[jac + 10 + j] = (scratch[L.O_E3] - out[L.O_E3]) / step
     work[L.W_EVALUATIONS] += 5.0
-    a, b_, c = jac[0, 0], jac[0, 1], jac[0, 2]
-    d, e, f = jac[1, 0], jac[1, 1], jac[1, 2]
-    g, hh, i = jac[2, 0], jac[2, 1], jac[2, 2]
+    a, b_, c = work[jac], work[jac + 1], work[jac + 2]
+    d, e, f = work[jac + 5], work[jac + 6], work[jac + 7]
+    g, hh, i = work[jac + 10], work[jac + 11], work[jac + 12]
     c00 = e * i - f * hh
     c01 = -(d * i - f * g)
     c02 = d * hh - e * g
@@ -146,9 +146,9 @@ def refresh_jacobian(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, wor
     for col, slot in ((3, L.W_SENS_NG), (4, L.W_SENS_WF)):
         for k in range(3):
             work[slot + k] = (
-                work[w + 3 * k] * jac[0, col]
-                + work[w + 3 * k + 1] * jac[1, col]
-                + work[w + 3 * k + 2] * jac[2, col]
+                work[w + 3 * k] * work[jac + col]
+                + work[w + 3 * k + 1] * work[jac + 5 + col]
+                + work[w + 3 * k + 2] * work[jac + 10 + col]
             )
     work[L.W_JAC_VALID] = 1.0
     work[L.W_STEPS] = 0.0
@@ -156,7 +156,7 @@ def refresh_jacobian(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, wor
     return True
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _move_betas(state, d0, d1, d2):
     """β ← β + Δβ with the largest |Δβ| limited to 0.1, β kept in [−0.5, 1.5]."""
     big = max(abs(d0), max(abs(d1), abs(d2)))
@@ -168,7 +168,7 @@ def _move_betas(state, d0, d1, d2):
     state[L.S_BETA_PT] = min(1.5, max(-0.5, state[L.S_BETA_PT] + scale * d2))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _predict(state, fuel_flow, work):
     """First-order predictor of the balanced map coordinates at the step's ω_g and W_f from
     the point they were solved for: β ← β − J⁻¹(∂r/∂ω_g Δω_g + ∂r/∂W_f ΔW_f)."""
@@ -186,7 +186,7 @@ def _predict(state, fuel_flow, work):
     )
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _evaluate(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, work, out):
     """The gas path at ``state`` into ``out``, counted in ``work[W_EVALUATIONS]``."""
     evaluate(
@@ -205,7 +205,7 @@ def _evaluate(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, work, out)
     work[L.W_EVALUATIONS] += 1.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _newton_update(state, work, out):
     """β ← β − J⁻¹ r with the stored inverse and the residuals in ``out``; |Δβ| ≤ 0.1."""
     w = L.W_JINV
@@ -220,7 +220,7 @@ def _newton_update(state, work, out):
     )
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def bound_residual(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, work, out, tol, max_it):
     """Newton corrections of the map coordinates at fixed ω_g, W_f and ω_p.
 
@@ -244,7 +244,7 @@ def bound_residual(state, fuel_flow, np_speed, t_amb, p_amb, mach, params, work,
     return it
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def engine_balance(state, fuel_flow, power_turbine_speed, t_amb, p_amb, mach, params, work, out):
     """Steps 1–5 of the scheme (module docstring): the map coordinates balanced at the state's
     spool speed, ``out`` the evaluation there (its ``O_NG_DOT`` the spool acceleration); the
@@ -282,7 +282,7 @@ def engine_balance(state, fuel_flow, power_turbine_speed, t_amb, p_amb, mach, pa
     work[L.W_LAST_RES] = res
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def engine_step(state, fuel_flow, power_turbine_speed, t_amb, p_amb, mach, dt, params, work, out):
     """One transient step (see the module docstring for the exact scheme).
 
@@ -306,7 +306,7 @@ def engine_step(state, fuel_flow, power_turbine_speed, t_amb, p_amb, mach, dt, p
     state[L.S_NG] += dt * out[L.O_NG_DOT]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def engine_step_free(
     state, fuel_flow, load_torque, power_turbine_speed, t_amb, p_amb, mach, dt, params, work, out
 ):

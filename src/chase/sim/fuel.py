@@ -43,7 +43,7 @@ F_POSITION = F_COMMAND + 1  #: the valve's position at this sample's start [kg/s
 N_FUEL_STATE = F_POSITION + 1
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def valve_position(command, start, tau, t):
     """The metered flow a time ``t`` [s] after a sample's start, the valve at ``start`` and
     commanded ``command`` [kg/s], servo time constant ``tau`` [s] (0: no lag)."""
@@ -52,7 +52,7 @@ def valve_position(command, start, tau, t):
     return command + (start - command) * math.exp(-t / tau)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def fuel_reset(state, fuel_flow):
     """Everything at the steady fuel flow ``fuel_flow`` [kg/s]."""
     for i in range(N_FUEL_STATE):

@@ -63,6 +63,7 @@ from chase.errors import ChaseError
 from chase.laws import REFERENCE
 from chase.sim import loop
 from chase.sim.platform import Platform
+from chase.sim.predictor import hidden_size
 from chase.sim.run import PreparedRun, empty_records
 
 #: the slots of the sensed quantities the controller's linearisation takes (SENSED_INPUTS)
@@ -374,12 +375,13 @@ def controller_linearization(platform: Platform, point: OperatingPoint) -> Contr
     drv_p = args.drivetrain.params
     base = point.bus.copy()
     inputs = np.zeros(len(signals.CONTROL_INPUT_NAMES))
+    hidden = np.zeros(hidden_size(pred.network))
 
     def inputs_of(s):
         bus = base.copy()
         for slot, value in zip(_SENSED_SLOTS, s, strict=True):
             bus[slot] = value
-        loop.sample_inputs(pred, ctl, drv_p, bus, inputs)
+        loop.sample_inputs(pred, ctl, drv_p, bus, inputs, hidden)
         return inputs.copy()
 
     sensed0 = np.array([point.bus[i] for i in _SENSED_SLOTS])

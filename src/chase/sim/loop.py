@@ -140,7 +140,7 @@ from chase.sim.pilot import (
     mixing_at,
     pilot_step,
 )
-from chase.sim.predictor import MODE_NETWORK, MODE_ORACLE, predict_power
+from chase.sim.predictor import MODE_NETWORK, MODE_ORACLE, hidden_size, predict_power
 from chase.sim.substep import (
     L_A_SPEED,
     L_A_TORQUE,
@@ -223,9 +223,10 @@ class _Work(NamedTuple):
     #: the instant (the torsional drivetrain's propeller turns on its own shaft)
     chain_matrix: np.ndarray  #: scratch of the torsional drivetrain's step
     chain_scratch: np.ndarray  #: scratch of the torsional drivetrain's step
+    hidden: np.ndarray  #: scratch of the predictor's first hidden layer
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _w_apply(w_tables, i, w, f, out):
     """out = W⁻¹ f with W⁻¹ interpolated between design speeds i and i + 1 (weight w)."""
     a = w_tables[i]
@@ -240,7 +241,7 @@ def _w_apply(w_tables, i, w, f, out):
         out[r] = (1.0 - w) * sa + w * sb
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _climb_rate(x):
     """Climb rate [m/s] of the aircraft state ``x``."""
     sphi, cphi = math.sin(x[AL.IPHI]), math.cos(x[AL.IPHI])
@@ -248,7 +249,7 @@ def _climb_rate(x):
     return x[AL.IU] * sth - (x[AL.IV] * sphi + x[AL.IW] * cphi) * cth
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _lag(y, u, a):
     """First-order lag over one step for a held input: a = 1 − exp(−h/τ)."""
     return y + a * (u - y)
@@ -451,11 +452,11 @@ def _reference(k, dt, mission, bus):
 
 
 @numba.njit(cache=True, inline="always")
-def _predict(predictor, bus):
+def _predict(predictor, bus, hidden):
     """Step 4: HPA_p and its training-envelope flag, by the predictor's mode."""
     if predictor.mode == MODE_NETWORK:
         hpa_p, flag = predict_power(
-            predictor.network, bus[signals.SENSED_START : signals.SENSED_STOP]
+            predictor.network, bus[signals.SENSED_START : signals.SENSED_STOP], hidden
         )
     elif predictor.mode == MODE_ORACLE:  # the true demanded power: the law's bound, analysis only
         hpa_p, flag = bus[signals.HPA_W], 0.0
@@ -491,12 +492,13 @@ def control_inputs(controller, drv_p, bus, inputs):
         inputs[i] = bus[signals.CONTROL_INPUT_SLOTS[i]]
 
 
-@numba.njit(cache=True)
-def sample_inputs(predictor, controller, drv_p, bus, inputs):
+@numba.njit(cache=True, _nrt=False)
+def sample_inputs(predictor, controller, drv_p, bus, inputs, hidden):
     """What a sample hands the controller from a bus whose sensed vector is filled: HPA_p
     (step 4) and the controller's input vector (step 5's :func:`control_inputs`), exactly as the
-    loop makes them; for the controller's linearisation (:mod:`chase.sim.linear`)."""
-    _predict(predictor, bus)
+    loop makes them; for the controller's linearisation (:mod:`chase.sim.linear`). ``hidden``:
+    the predictor's scratch (:func:`chase.sim.predictor.hidden_size`)."""
+    _predict(predictor, bus, hidden)
     control_inputs(controller, drv_p, bus, inputs)
 
 
@@ -827,7 +829,7 @@ def run_platform(
         aircraft.outputs0.copy(), aircraft.outputs0.copy(),
         np.zeros(EL.N_OUT), np.zeros(CL.N_INPUTS), np.zeros(CL.N_OUT), np.zeros(4),
         np.zeros(AL.N_STATE), aircraft.params.copy(), np.zeros((N_CHAIN, N_CHAIN)),
-        np.zeros(3 * N_CHAIN),
+        np.zeros(3 * N_CHAIN), np.zeros(hidden_size(predictor.network)),
     )  # fmt: skip
     bus = np.zeros(signals.N_BUS)
     diag = records.diagnostics
@@ -840,13 +842,29 @@ def run_platform(
         lags[level, L_A_TORQUE], lags[level, L_B_TORQUE] = a, b
         a, b = lag_coefficients(h_e, sensors.speed_time_constant_s)
         lags[level, L_A_SPEED], lags[level, L_B_SPEED] = a, b
-    mass = aircraft.params[AL.P_MASS]
     _start(run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag)
+    return _fly(
+        run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
+        records, work, bus, lags, speeds,
+    )  # fmt: skip
+
+
+# the loop allocates nothing: compiled without the runtime's reference counting, which would
+# otherwise count every array handed to every kernel it calls (docs/performance.md)
+@numba.njit(cache=True, _nrt=False)
+def _fly(
+    run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
+    records, work, bus, lags, speeds,
+):  # fmt: skip
+    """The samples of :func:`run_platform` from its start on (its status code)."""
+    diag = records.diagnostics
+    dt = run.sample_time_s
+    mass = aircraft.params[AL.P_MASS]
     for k in range(run.n_samples + 1):
         _fly_pilot(k, run, mission, pilot, aircraft, work, bus)
         _sense(k, dt, sensors, mass, work.out1 if k == 0 else work.out2, bus)
         _reference(k, dt, mission, bus)
-        _predict(predictor, bus)
+        _predict(predictor, bus, work.hidden)
         _control(k, dt, controller, fuel, drivetrain.params, engine.fuel_flow0, work, bus)
         _record(k, dt, drivetrain.state[DRIVE_ENERGY], bus, records, work.energy)
         if k == run.n_samples:

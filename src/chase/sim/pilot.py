@@ -101,7 +101,7 @@ def mixing_of(t: TrimResult) -> np.ndarray:
     return m
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def forward_speed(x):
     """Horizontal speed along the heading Vx [m/s] of an aircraft state."""
     sphi, cphi = math.sin(x[AL.IPHI]), math.cos(x[AL.IPHI])
@@ -302,13 +302,13 @@ def design_pilot(
 # ------------------------------------------------------------------------------ compiled law
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def _wrap(angle):
     """Angle wrapped to (−π, π]."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def apply_mixing(channels, mix_row, controls):
     """The aircraft's eight controls from the five pilot channels and the scheduled mixing."""
     controls[AL.C_THETA0] = channels[CH_THETA0]
@@ -321,7 +321,7 @@ def apply_mixing(channels, mix_row, controls):
     controls[AL.C_RUDDER] = mix_row[MIX_RUDDER_BIAS] + mix_row[MIX_KR] * channels[CH_PEDAL]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def mixing_at(mix, speeds, v, row):
     """Scheduled mixing interpolated at forward speed v [m/s] into ``row``."""
     i, w = bracket(speeds, v)
@@ -336,7 +336,7 @@ def pilot_initial_state(tables: PilotTables, speed_mps: float) -> np.ndarray:
     return state
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def pilot_reset(tables_channels, speeds, v, pstate):
     """Integrators to zero, channel memory at the trim channels of speed v [m/s]."""
     i, w = bracket(speeds, v)
@@ -346,7 +346,7 @@ def pilot_reset(tables_channels, speeds, v, pstate):
         pstate[PS_CH + j] = (1.0 - w) * tables_channels[i, j] + w * tables_channels[i + 1, j]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def pilot_step(
     x,
     cmd,

@@ -134,6 +134,12 @@ def pack_predictor(model) -> np.ndarray:
     )
 
 
+@numba.njit(cache=True, _nrt=False)
+def hidden_size(q):
+    """The scratch :func:`predict_power` needs for the packed network ``q`` (at least 1)."""
+    return max(1, int(q[Q_N_HIDDEN]))
+
+
 def no_predictor() -> np.ndarray:
     """The array of a platform without a predictor."""
     return np.zeros(Q_BLOCKS)
@@ -145,8 +151,8 @@ def _tanh(a):
     return 1.0 - 2.0 / (math.exp(2.0 * a) + 1.0)
 
 
-@numba.njit(cache=True)
-def predict_power(q, sensed):
+@numba.njit(cache=True, _nrt=False)
+def predict_power(q, sensed, hidden):
     """HPA_p [W] from the sensed vector, and 1.0 if an input left the training envelope.
 
     Parameters
@@ -155,6 +161,9 @@ def predict_power(q, sensed):
         packed predictor (layout ``Q_*``)
     sensed : float64[:]
         the sensed vector (:data:`chase.signals.SENSED` order, the bus's units)
+    hidden : float64[:]
+        scratch of at least ``hidden_size(q)`` values: the first hidden layer's outputs of a
+        network with two (the kernel allocates nothing)
     """
     n = int(q[Q_N_INPUTS])
     if n == 0:
@@ -182,7 +191,7 @@ def predict_power(q, sensed):
         bh = wh + m2 * m
         w2 = bh + m2
         b2 = w2 + m2
-        h = np.empty(m)
+        h = hidden
         for j in range(m):
             a = q[b1 + j]
             row = w1 + j * n

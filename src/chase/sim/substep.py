@@ -79,7 +79,7 @@ N_LAG = 4
 N_ANTI_ALIAS = 8
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def lag_coefficients(h, tau):
     """(a, b) of a first-order lag of time constant τ over a substep h: a = 1 − e^{−h/τ},
     b = a τ/h (τ = 0: no lag, a = 1, b = 0)."""

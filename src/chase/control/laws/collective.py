@@ -37,13 +37,13 @@ def datum_table(grid: NominalGrid) -> np.ndarray:
     return pack_grid(grid.altitudes_m, grid.speeds_mps, grid.collective_rad)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def datum(table, altitude, speed):
     """θ0,datum [rad]: the nominal trim collective at ``altitude`` [m], ``speed`` [m/s]."""
     return grid_value(table, DATUM_COLLECTIVE, altitude, speed)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def collective_signals(inputs):
     """The collective law's channel signals: (dθ0/dt [rad/s], θ0 − θ0,datum [rad])."""
     return (

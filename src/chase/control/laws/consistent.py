@@ -39,7 +39,7 @@ def inverse_table(altitudes_m, speeds_mps, time_constant_s, corrected_fuel_gain)
     return pack_grid(altitudes_m, speeds_mps, values)
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def inverse_fuel(inputs, table, ndot_ff, g):
     """(τg·Ṅg_ff + G)/Kg [kg/s] at the sensed altitude and forward speed (Ṅg_ff [%/s], G [%])."""
     h = inputs[IN_ALTITUDE_M]

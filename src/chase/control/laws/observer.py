@@ -52,14 +52,14 @@ def observer_table(inertia_kgm2: float, gains: np.ndarray) -> np.ndarray:
     return np.array([float(inertia_kgm2), float(gains[0]), float(gains[1])])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def observer_reset(inputs, state):
     """The observer in steady rotation at the sensed speed and torque."""
     state[S_LAW] = inputs[IN_PT_SPEED_RADPS]
     state[S_LAW + 1] = inputs[IN_ENGINE_TORQUE_NM]
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def observer_signal(inputs, table, state, dt, advance):
     """QL,est − Qe [N·m] after this sample's update (the state advanced when ``advance``)."""
     q_e = inputs[IN_ENGINE_TORQUE_NM]

@@ -26,7 +26,7 @@ from chase.control.layout import IN_HPA_PREDICTED_W, IN_HPA_REAL_W, IN_INLET_PRE
 P_SEA_LEVEL_PA = 101325.0
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def power_prediction_signals(inputs):
     """The channel signals of Eq. 33: (Δ/δ2 [W], Δ [W]), Δ = HPA_p − HPA_r, δ2 = P2/101,325 Pa
     (1 while P2 is not positive)."""

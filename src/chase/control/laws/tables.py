@@ -49,7 +49,7 @@ def unpack_grid(table: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return h.copy(), v.copy(), x.reshape(nh, nv, nc).copy()
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def locate(table, start, n, x):
     """(index, weight) of x among the n increasing values table[start:start+n], held at ends."""
     if n == 1 or x <= table[start]:
@@ -62,7 +62,7 @@ def locate(table, start, n, x):
     return i, (x - table[start + i]) / (table[start + i + 1] - table[start + i])
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def grid_value(table, column, altitude, speed):
     """Column ``column`` of a packed grid table at ``altitude`` [m], ``speed`` [m/s]."""
     nh = int(table[GRID_NH])

@@ -87,7 +87,7 @@ def scheduled_torque_table(grid: NominalGrid) -> np.ndarray:
     return np.ascontiguousarray(np.concatenate([[KIND_SCHEDULED], packed]))
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def demanded_torque(table, altitude, speed, collective, propeller_pitch, rotor_speed):
     """Tqe,p [N·m at the rotor shaft] from either table: the ground calibration at the sensed
     rotor speed ``rotor_speed`` [rad/s], or the scheduled table at the sensed altitude [m],
@@ -106,7 +106,7 @@ def demanded_torque(table, altitude, speed, collective, propeller_pitch, rotor_s
     return q
 
 
-@numba.njit(cache=True)
+@numba.njit(cache=True, _nrt=False)
 def torque_error(inputs):
     """Eq. 32: Δ = Tqe,p·ΩMR/Np − Tqe [N·m] (0 while Np ≤ 1 rad/s)."""
     np_radps = inputs[IN_PT_SPEED_RADPS]
