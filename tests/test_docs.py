@@ -198,7 +198,8 @@ def _record() -> dict:
     return {
         "chase_version": "0.0.test",
         "created": "2026-01-01 00:00 UTC",
-        "full": False,
+        "full": True,
+        "retune": False,
         "samples": 1000,
         "seconds": 12.0,
         "stages": [
@@ -333,6 +334,17 @@ def test_chase_docs_writes_into_a_tree(tmp_path):
 def test_chase_docs_refuses_what_it_cannot_use(tmp_path):
     with pytest.raises(ChaseError, match=r"summary\.json not found"):
         docs.load_record(tmp_path)
+    # the documents come from the whole held-out family on the shipped gains, nothing less
+    root = tmp_path / "tree"
+    root.mkdir()
+    (root / "README.md").write_text("# T\n<!-- results -->\n<!-- /results -->\n", "utf-8")
+    for changed, words in (({"full": False}, "a part of the held-out family"),
+                           ({"retune": True}, "gains tuned afresh")):  # fmt: skip
+        report = tmp_path / f"report-{words[:4]}"
+        report.mkdir()
+        (report / "summary.json").write_text(json.dumps({**_record(), **changed}), "utf-8")
+        with pytest.raises(ChaseError, match=words):
+            docs.write_docs(root, cli, report)
     with pytest.raises(ChaseError, match=r"no README\.md"):
         docs.write_docs(tmp_path, cli)
     with pytest.raises(ChaseError, match="no <!-- results -->"):

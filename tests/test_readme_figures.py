@@ -38,7 +38,8 @@ def _stage(name: str) -> dict:
 
 def test_the_record_is_of_the_shipped_gains():
     record = json.loads(RECORD.read_text(encoding="utf-8"))
-    assert not record.get("full"), "the README's record must be of the shipped tuned gains"
+    assert not record.get("retune"), "the README's record must be of the shipped tuned gains"
+    assert record.get("full"), "the README's record must fly the whole held-out family"
 
 
 @pytest.fixture(scope="module")

@@ -70,6 +70,22 @@ def test_a_family_study_plans_one_case_per_mission_law_and_seed(tmp_path):
     assert study.spec.modes == ("low-speed", "transition", "high-speed")
 
 
+def test_a_part_of_a_family_study_is_its_first_missions_and_seeds(tmp_path):
+    path = _family_study(tmp_path, "[family]\nseeds = [7, 8, 9]\n")
+    whole = load_study(path)
+    part = load_study(path, take={"mission_seed": 2, "noise_seed": 1})
+    assert part.n_cases == 2 * 1 * 2
+    assert {c.values["mission_seed"] for c in part.cases} == {7, 8}
+    assert {c.values["noise_seed"] for c in part.cases} == {1}
+    # each case of the part is the whole study's case of the same values
+    keys = {tuple(sorted(c.values.items())) for c in whole.cases}
+    assert all(tuple(sorted(c.values.items())) in keys for c in part.cases)
+    with pytest.raises(ConfigError, match="'altitude' is not a factor"):
+        load_study(path, take={"altitude": 1})
+    with pytest.raises(ConfigError, match="at least 1"):
+        load_study(path, take={"noise_seed": 0})
+
+
 def test_a_malformed_family_is_refused_before_any_case(tmp_path):
     with pytest.raises(ConfigError, match="seedz"):
         load_study(_family_study(tmp_path, "[family]\nseeds = [7]\nseedz = [1]\n"))

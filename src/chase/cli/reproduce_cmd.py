@@ -15,6 +15,13 @@ from chase.cli.common import emit, eprint, json_option, out_dir_option
 @click.option(
     "--full",
     is_flag=True,
+    help="Fly the whole held-out family in the verdict and the envelope shares (20 missions, "
+    "ten noise seeds each; default: its first 6 missions with 5 seeds, said in the report). "
+    "The documents are written from such a run.",
+)
+@click.option(
+    "--retune",
+    is_flag=True,
     help="Also rerun the gain tuning (chase study tune) and fly its gains (default: the shipped "
     "tuned control definition).",
 )
@@ -26,11 +33,13 @@ from chase.cli.common import emit, eprint, json_option, out_dir_option
     help="Size of the demanded-power data set.",
 )
 @json_option
-def reproduce_cmd(out_dir: Path, full: bool, samples: int, as_json: bool) -> None:
+def reproduce_cmd(out_dir: Path, full: bool, retune: bool, samples: int, as_json: bool) -> None:
     """Run the paper's pipeline end to end and write a report folder with an index."""
     from chase.report.reproduce import reproduce
 
-    record = reproduce(out_dir, progress=None if as_json else eprint, full=full, samples=samples)
+    record = reproduce(
+        out_dir, progress=None if as_json else eprint, full=full, retune=retune, samples=samples
+    )
 
     def human(d):
         click.echo(f"report written to {out_dir} (index.html, index.md) in {d['seconds']:.0f} s")

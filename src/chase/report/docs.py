@@ -287,7 +287,9 @@ def _origin(record: dict[str, Any]) -> str:
     if "samples" in record:
         parts.append(f"`--samples {record['samples']}`")
     if record.get("full"):
-        parts.append("`--full`: gains tuned afresh")
+        parts.append("`--full`: the whole held-out family")
+    if record.get("retune"):
+        parts.append("`--retune`: gains tuned afresh")
     if "seconds" in record:
         parts.append(f"{record['seconds']:.0f} s")
     return ", ".join(parts)
@@ -672,6 +674,14 @@ def write_docs(root: Path, group: click.Group, report: Path | None = None) -> li
     record_path = root / RECORD_FILE
     if report is not None:
         record = load_record(report)
+        if not record.get("full") or record.get("retune"):
+            raise ChaseError(
+                f"{report} is a report of "
+                + ("gains tuned afresh (--retune)" if record.get("retune") else "a part of the "
+                   "held-out family (a default chase reproduce)")
+                + ": the documents are written from `chase reproduce --full` on the shipped "
+                "gains, which flies the whole family"
+            )  # fmt: skip
         record_path.write_text(
             json.dumps(json_ready(record), indent=1, ensure_ascii=False, allow_nan=False) + "\n",
             encoding="utf-8",

@@ -20,6 +20,7 @@ from chase import __version__, config
 from chase.io import atomic_directory, json_ready
 from chase.report.stage import Stage, StageResult
 from chase.report.stages import (
+    FAMILY_PART,
     comparison_stage,
     dataset_stage,
     engine_dynamics_stage,
@@ -52,7 +53,7 @@ def _definitions(folder: Path, ctx: dict) -> StageResult:
     return StageResult(summary={"shipped": counts}, files=files, text=text)
 
 
-def stages(full: bool = False) -> list[Stage]:
+def stages(retune: bool = False) -> list[Stage]:
     """The pipeline in order (paper §2 → §5)."""
 
     return [
@@ -95,7 +96,7 @@ def stages(full: bool = False) -> list[Stage]:
                     tuning_stage,
                 )
             ]
-            if full
+            if retune
             else []
         ),
         Stage(
@@ -130,24 +131,28 @@ def reproduce(
     progress: Callable[[str], None] | None = None,
     *,
     full: bool = False,
+    retune: bool = False,
     samples: int = 100_000,
 ) -> dict[str, Any]:
     """Run every stage into ``out_dir``; returns the run's summary (also saved). With ``full``
-    the gains are tuned afresh (chase study tune) before the comparison, else the shipped tuned
-    control definition is flown. ``samples``: size of the data set."""
+    the verdict and what the prediction is worth fly the whole held-out family, else its part
+    :data:`~chase.report.stages.FAMILY_PART` (said in the report); with ``retune`` the gains are
+    tuned afresh (chase study tune) before the comparison, else the shipped tuned control
+    definition is flown. ``samples``: size of the data set."""
     out_dir = Path(out_dir)
     say = progress or (lambda _msg: None)
     record: dict[str, Any] = {
         "chase_version": __version__,
         "created": datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC"),
         "full": full,
+        "retune": retune,
         "samples": samples,
         "stages": [],
     }
-    ctx: dict[str, Any] = {"samples": samples}
+    ctx: dict[str, Any] = {"samples": samples, "family_take": None if full else FAMILY_PART}
     t_all = time.perf_counter()
     with atomic_directory(out_dir) as tmp:
-        for stage in stages(full):
+        for stage in stages(retune):
             entry: dict[str, Any] = {"name": stage.name, "title": stage.title}
             if stage.run is None:
                 entry["status"] = "not built yet"

@@ -535,7 +535,7 @@ def tuning_stage(folder: Path, ctx: dict):
     t0 = time.perf_counter()
     tuned, results = tune("x2-t800", load_control("t800-fadec-design"))
     seconds = time.perf_counter() - t0
-    record = tuning_record(results, "chase reproduce --full", seconds)
+    record = tuning_record(results, "chase reproduce --retune", seconds)
     path = save_tuned(folder / "t800-fadec.toml", config.resolve("control", "t800-fadec-design"),
                       tuned, record)  # fmt: skip
     ctx["control"] = load_control(path)
@@ -699,6 +699,25 @@ def _failures_text(failures: list[dict]) -> str:
 
 #: the verdict's studies: the paper mission's cells and the held-out family's
 VERDICT_STUDIES = (("paper-mission", "paper-mission-verdict"), ("family", "paper-family"))
+#: the part of the held-out family a default `chase reproduce` flies (`--full`: the whole): the
+#: first six of its twenty missions with the first five of its ten noise seeds, in the verdict
+#: and in the envelope shares; the paper mission keeps its ten seeds. Assumption: a part that
+#: keeps every law and every mode and keeps the whole run within a few minutes on two cores;
+#: its intervals are wider (four degrees of freedom instead of nine)
+FAMILY_PART = {"mission_seed": 6, "noise_seed": 5}
+
+
+def _family_words(take: dict[str, int] | None, study) -> str:
+    """What part of the held-out family was flown, for a stage's paragraph."""
+    n_missions = len(study.spec.family["seeds"])
+    seeds = next(len(f.values) for f in study.spec.factors if f.path == "noise_seed")
+    if take is None:
+        return f"the whole held-out family ({n_missions} missions, {seeds} noise seeds each)"
+    return (
+        f"a part of the held-out family: its first {n_missions} missions with {seeds} noise "
+        "seeds each (`chase reproduce --full` flies all twenty with ten seeds each, as "
+        "docs/results.md); the intervals are wider for the fewer seeds"
+    )
 
 
 def verdict_stage(folder: Path, ctx: dict):
@@ -711,8 +730,13 @@ def verdict_stage(folder: Path, ctx: dict):
     summary: dict = {"judged": {k: list(v) for k, v in JUDGED.items()}, "studies": {}}
     files: list[str] = []
     parts = []
+    take = ctx.get("family_take")
+    family_words = ""
     for label, name in VERDICT_STUDIES:
-        study = load_study(name, control=control)
+        study = load_study(name, control=control, take=None if label != "family" else take)
+        if study.spec.family is not None:
+            family_words = _family_words(take, study)
+            summary["family_part"] = take
         out = folder / label
         manifest = run_study(study, out, workers=ctx.get("workers"), progress=False)
         table, _ = load_results(out)
@@ -752,7 +776,8 @@ def verdict_stage(folder: Path, ctx: dict):
         "relative change of the Np sag and overshoot and its 95 % Student-t interval; a cell "
         "meets the paper's claim (sag −25.3 %, overshoot −17.5 % in every mode) only when its "
         "whole interval lies below the margin, and the claim holds for a mode when at least "
-        "80 % of its cells meet it.\n\n"
+        f"80 % of its cells meet it. Flown: the paper mission with ten seeds, and {family_words}."
+        "\n\n"
         "The step spread is how far the paper mission's change moves when the plant step is "
         "halved (one noiseless flight of each law at each step) [percentage points].\n\n"
         "| cells | law | against | metric | mode | met | mean change | worst interval end | "
@@ -800,13 +825,17 @@ def prediction_worth_stage(folder: Path, ctx: dict):
     t0 = time.perf_counter()
     seeds = list(ctx.get("worth_noise_seeds", WORTH_NOISE_SEEDS))
     tables, noisy, paper = [], [], None
+    flown: dict = {}  # the flight without feedforward of each noise seed, flown once
     for law in laws:
-        comp = compare_predictors(platform, "paper-mission", predictors, law=law, noise=False)
+        comp = compare_predictors(platform, "paper-mission", predictors, law=law, noise=False,
+                                  reference=flown.get(None))  # fmt: skip
+        flown[None] = comp.runs[REFERENCE]
         files_law = [p.name for p in comp.save(folder, stem=f"predictors-{law}")]
         tables.append(comp.to_dataframe().rename(columns={"law": "predictor"}).assign(law=law))
         for seed in seeds:
             c = compare_predictors(platform, "paper-mission", predictors, law=law, noise=True,
-                                   noise_seed=seed)  # fmt: skip
+                                   noise_seed=seed, reference=flown.get(seed))  # fmt: skip
+            flown[seed] = c.runs[REFERENCE]
             noisy.append(c.to_dataframe().rename(columns={"law": "predictor"})
                          .assign(law=law, noise_seed=seed))  # fmt: skip
         if paper is None:
@@ -820,7 +849,8 @@ def prediction_worth_stage(folder: Path, ctx: dict):
         .agg(["mean", "std"]).reset_index()
         if noisy else None
     )  # fmt: skip
-    family = family_sensed(platform, ctx.get("family_study", "paper-family"))
+    take = ctx.get("family_take")
+    family = family_sensed(platform, ctx.get("family_study", "paper-family"), take=take)
     envelope = envelope_report({"x2-t800": network, "x2-t800-forecast": forecast}, paper, family)
     (folder / "envelope.md").write_text(envelope_markdown(envelope))
     files.append("envelope.md")
@@ -857,6 +887,9 @@ def prediction_worth_stage(folder: Path, ctx: dict):
         "Share of the samples outside each model's training envelope (an input beyond its "
         "training minimum or maximum, the loop's flag hpa_p_out_of_envelope), flown without "
         f"feedforward and noise: the paper mission and the {len(family)} missions of the "
-        "held-out family (paper-family).\n\n" + envelope_markdown(envelope)
+        "held-out family (paper-family"
+        + ("" if take is None else f"; its first {len(family)}, `--full` flies all")
+        + ").\n\n"
+        + envelope_markdown(envelope)
     )
     return StageResult(summary=summary, files=files, text=text)

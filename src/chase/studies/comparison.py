@@ -117,20 +117,24 @@ def compare_predictors(
     scenario,
     predictors: dict[str, Any],
     law: str = PROPOSED,
+    reference=None,
     **options,
 ) -> Comparison:
     """Fly ``scenario`` without feedforward (the reference law, the baseline) and under the law
     ``law`` (a law that reads the demanded-power prediction; default the paper's proposed law)
     with each of ``predictors`` (label → what :meth:`Platform.simulate` takes as
     ``predictor``: a model, a shipped model's name, a path or ``"oracle"``), compared per mode;
-    ``options`` go to :meth:`Platform.simulate`."""
+    ``options`` go to :meth:`Platform.simulate`. ``reference``: the baseline's flight with the
+    same options, if already flown (another law's comparison)."""
     if not predictors:
         raise ChaseError("give at least one predictor to compare")
     if law not in PREDICTOR_LAWS:
         raise ChaseError(f"law {law!r} reads no prediction: allowed {', '.join(PREDICTOR_LAWS)}")
     if REFERENCE in predictors:
         raise ChaseError(f"{REFERENCE!r} is the baseline; name the predictors otherwise")
-    runs = {REFERENCE: platform.simulate(scenario, REFERENCE, **options)}
+    if reference is not None and reference.law != REFERENCE:
+        raise ChaseError(f"the reference flight must be of {REFERENCE!r}, not {reference.law!r}")
+    runs = {REFERENCE: reference or platform.simulate(scenario, REFERENCE, **options)}
     for label, predictor in predictors.items():
         runs[label] = platform.simulate(scenario, law, predictor=predictor, **options)
     return Comparison(runs, REFERENCE)

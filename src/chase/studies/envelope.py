@@ -36,12 +36,14 @@ def outside_share(model, sensed: pd.DataFrame) -> dict:
     }
 
 
-def family_sensed(platform, study: str = "paper-family") -> dict[int, pd.DataFrame]:
+def family_sensed(
+    platform, study: str = "paper-family", take: dict[str, int] | None = None
+) -> dict[int, pd.DataFrame]:
     """The sensed parameters of every mission of ``study``'s family (by seed), flown without
-    feedforward and without noise."""
+    feedforward and without noise; ``take``: a part of the study (:func:`load_study`)."""
     from chase.studies.sweep import load_study
 
-    spec = load_study(study).spec
+    spec = load_study(study, take=take).spec
     if spec.family is None:
         from chase.errors import ChaseError
 

@@ -155,17 +155,27 @@ class Study:
         return out
 
 
-def load_study(name_or_path: str | Path, *, platform: str | None = None, control=None) -> Study:
+def load_study(
+    name_or_path: str | Path,
+    *,
+    platform: str | None = None,
+    control=None,
+    take: dict[str, int] | None = None,
+) -> Study:
     """Read a study definition, check it against its definitions and plan its cases.
 
     ``platform`` (a reference) replaces the platform the study names; ``control`` (a
     :class:`~chase.config.ControlConfig`) the control definition the platform names (gains
-    tuned afresh, say). Every error is a :class:`ConfigError` naming the study file, the
-    factor, the value and what is allowed, raised before any case runs.
+    tuned afresh, say); ``take`` keeps the first n listed values of the factors it names
+    (``mission_seed``: the family's first n missions), a part of the study in its own order.
+    Every error is a :class:`ConfigError` naming the study file, the factor, the value and
+    what is allowed, raised before any case runs.
     """
     path = chase_config.resolve("study", name_or_path)
     source = str(path)
     cfg = chase_config.validate(StudyConfig, chase_config.read_toml(path), source)
+    if take:
+        cfg = _first_values(cfg, take, source)
     scenario = _load_relative("scenario", cfg.scenario, path)
     platform_ref = platform or cfg.platform or scenario.platform
     plat = _load_relative("platform", platform_ref, path)
@@ -219,6 +229,32 @@ def load_study(name_or_path: str | Path, *, platform: str | None = None, control
         family=None if cfg.family is None else cfg.family.model_dump(mode="json"),
     )
     return Study(cfg, source, spec, cases)
+
+
+def _first_values(cfg: StudyConfig, take: dict[str, int], source: str) -> StudyConfig:
+    """The study with the first ``take[path]`` listed values of each factor named."""
+    listed = {f.path: f for f in cfg.factors if f.values is not None}
+    problems = []
+    for path in take:
+        if path == MISSION_COLUMN and cfg.family is not None:
+            continue
+        if path not in listed:
+            problems.append(
+                f"take: {path!r} is not a factor with listed values here; those are "
+                f"{sorted(listed) + ([MISSION_COLUMN] if cfg.family is not None else [])}"
+            )
+    bad = [f"take: {path} = {n}: at least 1" for path, n in take.items() if int(n) < 1]
+    if problems or bad:
+        raise ConfigError(source, problems + bad)
+    factors = [
+        f.model_copy(update={"values": f.values[: int(take[f.path])]}) if f.path in take else f
+        for f in cfg.factors
+    ]
+    update: dict[str, Any] = {"factors": factors}
+    if cfg.family is not None and MISSION_COLUMN in take:
+        seeds = cfg.family.seeds[: int(take[MISSION_COLUMN])]
+        update["family"] = cfg.family.model_copy(update={"seeds": seeds})
+    return cfg.model_copy(update=update)
 
 
 def _check_family(cfg: StudyConfig, factors, aircraft, plat, control, source: str) -> None:
