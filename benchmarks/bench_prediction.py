@@ -14,7 +14,7 @@ import numpy as np
 
 from _timing import Figure
 from chase.signals import from_named_units
-from chase.sim.predictor import pack_predictor, predict_power
+from chase.sim.predictor import hidden_size, pack_predictor, predict_power
 
 #: network sizes timed beside the shipped one: (inputs, first hidden layer, second or 0)
 SIZES = ((6, 15, 0), (10, 15, 0), (10, 25, 0), (10, 40, 0), (10, 60, 0), (10, 15, 15),
@@ -24,8 +24,9 @@ SIZES = ((6, 15, 0), (10, 15, 0), (10, 25, 0), (10, 40, 0), (10, 60, 0), (10, 15
 @numba.njit  # no cache: numba's cache would not see a change of predict_power
 def _evaluate_many(q, rows, out):
     """Evaluate the packed predictor on every row (the loop's call, repeated)."""
+    hidden = np.zeros(hidden_size(q))
     for k in range(rows.shape[0]):
-        out[k] = predict_power(q, rows[k])[0]
+        out[k] = predict_power(q, rows[k], hidden)[0]
 
 
 def _size_figure(rows: np.ndarray, size: tuple[int, ...]) -> Figure:

@@ -37,18 +37,22 @@ def main(argv: list[str] | None = None) -> int:
     if args.select:
         modules = [m for m in modules if any(s in m for s in args.select)]
     rows = []
+    width = 70
+    print(f"{'figure':<{width}}  {'value':>12}  unit")
     for name in modules:
+        module = importlib.import_module(name)
+        if not hasattr(module, "run"):  # a script of its own (it prints tables for the docs)
+            print(f"# {name}: no run(), a script: python benchmarks/{name}.py", file=sys.stderr)
+            continue
         t0 = time.perf_counter()
-        figures = importlib.import_module(name).run()
+        figures = module.run()
+        # each module's figures as soon as it has them: a long run shows what it has so far
         for f in figures:
             rows.append({"module": name, **f.__dict__})
+            note = f"  ({f.note})" if f.note else ""
+            print(f"{f.name:<{width}}  {f.value:>12.4g}  {f.unit}{note}", flush=True)
         print(f"# {name}: {time.perf_counter() - t0:.1f} s", file=sys.stderr)
 
-    width = max((len(r["name"]) for r in rows), default=10)
-    print(f"{'figure':<{width}}  {'value':>12}  unit")
-    for r in rows:
-        note = f"  ({r['note']})" if r["note"] else ""
-        print(f"{r['name']:<{width}}  {r['value']:>12.4g}  {r['unit']}{note}")
     if args.json:
         meta = {"python": platform.python_version(), "machine": platform.machine()}
         args.json.write_text(json.dumps({"meta": meta, "figures": rows}, indent=2))

@@ -120,7 +120,7 @@ def stages(retune: bool = False) -> list[Stage]:
         Stage(
             "verdict",
             "The paper's claim with error bars: the proposed law against the baselines on the "
-            "paper mission and a held-out family, ten noise seeds each",
+            "paper mission and a held-out family, with noise seeds",
             verdict_stage,
         ),
     ]

@@ -772,7 +772,7 @@ def verdict_stage(folder: Path, ctx: dict):
         summary["studies"][label] = entry
     text = (
         "Each judged law against each law it is judged against (the law table's "
-        "`judged_against`) in every (mission, mode) cell, over ten sensor-noise seeds: the mean "
+        "`judged_against`) in every (mission, mode) cell, over its sensor-noise seeds: the mean "
         "relative change of the Np sag and overshoot and its 95 % Student-t interval; a cell "
         "meets the paper's claim (sag −25.3 %, overshoot −17.5 % in every mode) only when its "
         "whole interval lies below the margin, and the claim holds for a mode when at least "
