@@ -349,3 +349,13 @@ def test_chase_docs_refuses_what_it_cannot_use(tmp_path):
         docs.write_docs(tmp_path, cli)
     with pytest.raises(ChaseError, match="no <!-- results -->"):
         docs.replace_block("# no markers\n", "x\n")
+
+
+def test_the_readme_states_the_default_runs_part_of_the_family():
+    """ "6 of 20 by default": the part a default `chase reproduce` flies, of the shipped family."""
+    from chase.report.stages import FAMILY_PART
+    from chase.studies.sweep import load_study
+
+    whole = len(load_study("paper-family").spec.family["seeds"])
+    text = " ".join(README.read_text(encoding="utf-8").split())
+    assert f"({FAMILY_PART['mission_seed']} of {whole} by default, all with `--full`)" in text

@@ -707,16 +707,25 @@ VERDICT_STUDIES = (("paper-mission", "paper-mission-verdict"), ("family", "paper
 FAMILY_PART = {"mission_seed": 6, "noise_seed": 5}
 
 
-def _family_words(take: dict[str, int] | None, study) -> str:
-    """What part of the held-out family was flown, for a stage's paragraph."""
-    n_missions = len(study.spec.family["seeds"])
-    seeds = next(len(f.values) for f in study.spec.factors if f.path == "noise_seed")
+def _seeds(study) -> int:
+    """The noise seeds each case of a study is flown with."""
+    return next(len(f.values) for f in study.spec.factors if f.path == "noise_seed")
+
+
+def _flown_words(studies: dict, take: dict[str, int] | None) -> str:
+    """What the verdict flew (its studies by label), for its paragraph."""
+    family = studies["family"]
+    n_missions = len(family.spec.family["seeds"])
+    words = (
+        f"the paper mission with {_seeds(studies['paper-mission'])} seeds, and "
+        + ("the whole" if take is None else "a part of the")
+        + f" held-out family: {n_missions} missions with {_seeds(family)} noise seeds each"
+    )
     if take is None:
-        return f"the whole held-out family ({n_missions} missions, {seeds} noise seeds each)"
+        return words
     return (
-        f"a part of the held-out family: its first {n_missions} missions with {seeds} noise "
-        "seeds each (`chase reproduce --full` flies all twenty with ten seeds each, as "
-        "docs/results.md); the intervals are wider for the fewer seeds"
+        words + ", its first (`chase reproduce --full` flies the whole, as docs/results.md); "
+        "the intervals are wider for the fewer seeds"
     )
 
 
@@ -731,12 +740,12 @@ def verdict_stage(folder: Path, ctx: dict):
     files: list[str] = []
     parts = []
     take = ctx.get("family_take")
-    family_words = ""
+    summary["family_part"] = take
+    loaded = {}
     for label, name in VERDICT_STUDIES:
-        study = load_study(name, control=control, take=None if label != "family" else take)
-        if study.spec.family is not None:
-            family_words = _family_words(take, study)
-            summary["family_part"] = take
+        study = loaded[label] = load_study(
+            name, control=control, take=None if label != "family" else take
+        )
         out = folder / label
         manifest = run_study(study, out, workers=ctx.get("workers"), progress=False)
         table, _ = load_results(out)
@@ -776,7 +785,7 @@ def verdict_stage(folder: Path, ctx: dict):
         "relative change of the Np sag and overshoot and its 95 % Student-t interval; a cell "
         "meets the paper's claim (sag −25.3 %, overshoot −17.5 % in every mode) only when its "
         "whole interval lies below the margin, and the claim holds for a mode when at least "
-        f"80 % of its cells meet it. Flown: the paper mission with ten seeds, and {family_words}."
+        f"80 % of its cells meet it. Flown: {_flown_words(loaded, take)}."
         "\n\n"
         "The step spread is how far the paper mission's change moves when the plant step is "
         "halved (one noiseless flight of each law at each step) [percentage points].\n\n"

@@ -134,7 +134,9 @@ def compare_predictors(
         raise ChaseError(f"{REFERENCE!r} is the baseline; name the predictors otherwise")
     if reference is not None and reference.law != REFERENCE:
         raise ChaseError(f"the reference flight must be of {REFERENCE!r}, not {reference.law!r}")
-    runs = {REFERENCE: reference or platform.simulate(scenario, REFERENCE, **options)}
+    if reference is None:
+        reference = platform.simulate(scenario, REFERENCE, **options)
+    runs = {REFERENCE: reference}
     for label, predictor in predictors.items():
         runs[label] = platform.simulate(scenario, law, predictor=predictor, **options)
     return Comparison(runs, REFERENCE)
