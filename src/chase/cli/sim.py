@@ -58,10 +58,11 @@ def _platform(scenario_cfg, platform: str | None):
     from chase.aircraft.trim import newton_trim
     from chase.cli.common import announce_compile
     from chase.engine.steady import solve_kernel
-    from chase.sim import Platform
-    from chase.sim.loop import run_platform
+    from chase.sim import Platform, warmup
+    from chase.sim.loop import fly_samples
 
-    announce_compile([newton_trim, solve_kernel, run_platform], TYPICAL_COMPILE_S)
+    announce_compile([newton_trim, solve_kernel, fly_samples], TYPICAL_COMPILE_S)
+    warmup.start()  # the loop's steps compiled in a second process meanwhile, if cold
     return Platform.load(platform or scenario_cfg.platform)
 
 

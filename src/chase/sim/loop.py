@@ -67,9 +67,11 @@ one compiled step each:
    main-rotor speed on the bus is the hubs' (what a rotor-speed pick-up measures), and the
    aircraft's rotors and propeller turn at the speeds of the inertias their air loads act on.
 
-Each step is its own function for reading, compiled inlined into :func:`run_platform`
-(``inline="always"``): as separate calls they would pass their bundles by value every sample and
-compile one by one.
+Each step is its own compiled function (:func:`step_calls`), called by :func:`fly_samples`; their
+own helpers are inlined into them (``inline="always"``). As separate kernels the steps can be
+compiled in parallel processes that fill the one cache (:mod:`chase.sim.warmup`); passing their
+bundles costs the mission about 3 % of its speed against one body inlined whole (measured, docs/
+performance.md).
 
 Status codes returned (:func:`_check`): 0 finished; 1 a state became non-finite; 2 the altitude
 left 0–20 km; 3 the rotor speed fell below 50 % or rose above 130 %; 4 the engine's gas-path
@@ -224,6 +226,7 @@ class _Work(NamedTuple):
     chain_matrix: np.ndarray  #: scratch of the torsional drivetrain's step
     chain_scratch: np.ndarray  #: scratch of the torsional drivetrain's step
     hidden: np.ndarray  #: scratch of the predictor's first hidden layer
+    engine_saved: np.ndarray  #: the engine's state kept over the start's evaluation
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -308,7 +311,7 @@ def _demanded_powers(drv_p, drv_state, out, omega_mr, bus):
     bus[signals.HPA_W] = demanded_power(drv_p, p_rotor + p_prop)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _start(run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag):
     """The plant at t_0: the loads and the engine's outputs from one evaluation of each without
     advancing; the sensor lags and filters at the true values, the fuel path at the starting
@@ -338,7 +341,9 @@ def _start(run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag):
     _demanded_powers(drv_p, drv_state, out1, omega_mr, bus)
     wf = engine.fuel_flow0
     eng_state = engine.state
-    saved = eng_state.copy()
+    saved = work.engine_saved
+    for i in range(saved.shape[0]):
+        saved[i] = eng_state[i]
     engine_step(
         eng_state, wf, omega_pt, t_amb, p_amb, mach, 0.0, engine.params, engine.work,
         work.engine_out,
@@ -360,7 +365,7 @@ def _start(run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag):
     _plant_outputs(x, drivetrain, engine, work.engine_out, bus)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _fly_pilot(k, run, mission, pilot, aircraft, work, bus):
     """Step 1: the sample's time and commands, the pilot's move and the controls it holds."""
     cmd = mission.commands[k]
@@ -383,7 +388,7 @@ def _fly_pilot(k, run, mission, pilot, aircraft, work, bus):
     bus[signals.PROPELLER_PITCH_RAD] = ch[CH_THETAP]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _sense(k, dt, sensors, mass, loads, bus):
     """Step 2: the sensed vector — the specific force at the CG from ``loads`` (the aircraft
     outputs the sample's HPA comes from: the start's evaluation at t_0, the last step's second
@@ -425,7 +430,7 @@ def _sense(k, dt, sensors, mass, loads, bus):
         bus[w_slot] = bus[w_slot] - dt * bus[signals.WF_MEAS_KGPS]
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _reference(k, dt, mission, bus):
     """Step 3: the Np reference: the rotor-speed schedule at the speed the flight control
     computer hands the engine control (the sensed Vx smoothed by a first-order filter and rate
@@ -451,7 +456,7 @@ def _reference(k, dt, mission, bus):
         )
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _predict(predictor, bus, hidden):
     """Step 4: HPA_p and its training-envelope flag, by the predictor's mode."""
     if predictor.mode == MODE_NETWORK:
@@ -502,7 +507,7 @@ def sample_inputs(predictor, controller, drv_p, bus, inputs, hidden):
     control_inputs(controller, drv_p, bus, inputs)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _control(k, dt, controller, fuel, drv_p, fuel_flow0, work, bus):
     """Step 5: the controller's derived inputs and law tables, its input vector from the bus
     (:func:`control_inputs`), one controller sample; its fuel-flow command to the valve
@@ -526,7 +531,7 @@ def _control(k, dt, controller, fuel, drv_p, fuel_flow0, work, bus):
     bus[signals.CONTROL_MODE] = mode
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _record(k, dt, energy, bus, records, acc):
     """Step 6: the bus at t_k, and the energy bookkeeping of the interval ending at t_k."""
     row = records.bus[k]
@@ -630,7 +635,7 @@ def _stage_speeds(h, ros, torsional, drv_state, gear):
     return om1, om2, 0.0, 0.0, 0.0, 0.0
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _advance_plant(run, aircraft, engine, drivetrain, fuel, sensors, lags, speeds, work, bus,
                    diag):  # fmt: skip
     """Step 7: aircraft, engine, drivetrain, the fuel reaching the flame, the sensor lags and
@@ -787,7 +792,7 @@ def _advance_plant(run, aircraft, engine, drivetrain, fuel, sensors, lags, speed
     _plant_outputs(aircraft.state, drivetrain, engine, eng_out, bus)
 
 
-@numba.njit(cache=True, inline="always")
+@numba.njit(cache=True, _nrt=False)
 def _check(x, drivetrain, engine, engine_out):
     """The status code of the plant after a step (module docstring; 0: flying on)."""
     omega_pt = drivetrain.state[DRIVE_SPEED]
@@ -809,7 +814,6 @@ def _check(x, drivetrain, engine, engine_out):
     return status
 
 
-@numba.njit(cache=True)
 def run_platform(
     run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
     records,
@@ -819,8 +823,25 @@ def run_platform(
     The bundles are those of :mod:`chase.sim.bundles`; the arrays they mark *advanced* are
     changed in place. ``records.bus`` (n_samples + 1, N_BUS) receives the bus at t_0 … t_n,
     ``records.bookkeeping`` (n_samples + 1, N_BOOK) the energy bookkeeping of each interval,
-    ``records.diagnostics`` (N_DIAG) the run's diagnostics.
+    ``records.diagnostics`` (N_DIAG) the run's diagnostics. The scratch of the run is allocated
+    here, once; the samples are :func:`fly_samples`, compiled.
     """
+    return fly_samples(*fly_arguments(
+        run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
+        records,
+    ))  # fmt: skip
+
+
+def fly_arguments(*arguments) -> tuple:
+    """:func:`fly_samples`' arguments from :func:`run_platform`'s: theirs and the run's scratch
+    (:func:`scratch`), with the pilot's design speeds."""
+    run, aircraft, engine, _, _, _, pilot, _, sensors, predictor, _ = arguments
+    return (*arguments, *scratch(run, aircraft, engine, sensors, predictor), pilot.tables[0])
+
+
+def scratch(run, aircraft, engine, sensors, predictor):
+    """The scratch of one run, allocated once: the :class:`_Work` arrays, the bus and the
+    sensor lags' coefficients at each subdivision level (``substep.L_*``)."""
     work = _Work(
         np.zeros(AL.N_CONTROL), np.zeros(N_CH), np.zeros(N_MIX), np.zeros(N_PX),
         np.zeros(AL.N_STATE), np.zeros(AL.N_STATE), np.zeros(AL.N_STATE), np.zeros(AL.N_STATE),
@@ -830,36 +851,34 @@ def run_platform(
         np.zeros(EL.N_OUT), np.zeros(CL.N_INPUTS), np.zeros(CL.N_OUT), np.zeros(4),
         np.zeros(AL.N_STATE), aircraft.params.copy(), np.zeros((N_CHAIN, N_CHAIN)),
         np.zeros(3 * N_CHAIN), np.zeros(hidden_size(predictor.network)),
+        np.zeros(engine.state.shape[0]),
     )  # fmt: skip
-    bus = np.zeros(signals.N_BUS)
-    diag = records.diagnostics
-    dt = run.sample_time_s
-    speeds = pilot.tables[0]
     lags = np.zeros((SUBDIVISION_LEVELS, N_LAG))
     for level in range(SUBDIVISION_LEVELS):
-        h_e = dt / run.aircraft_steps / run.engine_substeps / 2**level
-        a, b = lag_coefficients(h_e, sensors.torque_time_constant_s)
-        lags[level, L_A_TORQUE], lags[level, L_B_TORQUE] = a, b
-        a, b = lag_coefficients(h_e, sensors.speed_time_constant_s)
-        lags[level, L_A_SPEED], lags[level, L_B_SPEED] = a, b
-    _start(run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag)
-    return _fly(
-        run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
-        records, work, bus, lags, speeds,
-    )  # fmt: skip
+        h_e = run.sample_time_s / run.aircraft_steps / run.engine_substeps / 2**level
+        lags[level, L_A_TORQUE], lags[level, L_B_TORQUE] = lag_coefficients(
+            h_e, sensors.torque_time_constant_s
+        )
+        lags[level, L_A_SPEED], lags[level, L_B_SPEED] = lag_coefficients(
+            h_e, sensors.speed_time_constant_s
+        )
+    return work, np.zeros(signals.N_BUS), lags
 
 
 # the loop allocates nothing: compiled without the runtime's reference counting, which would
 # otherwise count every array handed to every kernel it calls (docs/performance.md)
 @numba.njit(cache=True, _nrt=False)
-def _fly(
+def fly_samples(
     run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
     records, work, bus, lags, speeds,
 ):  # fmt: skip
-    """The samples of :func:`run_platform` from its start on (its status code)."""
+    """The plant's start and the samples of :func:`run_platform` (its status code), in the
+    scratch ``work``, ``bus`` and ``lags`` (the sensor lags' coefficients at each subdivision
+    level) it allocated."""
     diag = records.diagnostics
     dt = run.sample_time_s
     mass = aircraft.params[AL.P_MASS]
+    _start(run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag)
     for k in range(run.n_samples + 1):
         _fly_pilot(k, run, mission, pilot, aircraft, work, bus)
         _sense(k, dt, sensors, mass, work.out1 if k == 0 else work.out2, bus)
@@ -878,3 +897,28 @@ def _fly(
             diag[D_SAMPLE] = k + 1
             return status
     return 0
+
+
+def step_calls(
+    run, aircraft, engine, drivetrain, controller, fuel, pilot, mission, sensors, predictor,
+    records, work, bus, lags, speeds,
+):  # fmt: skip
+    """The steps :func:`fly_samples` calls, each with the arguments it passes them (its own
+    arguments given): what a process compiles them for ahead of the loop itself
+    (:mod:`chase.sim.warmup`). Kept call for call with :func:`fly_samples`; a test checks that
+    the types agree."""
+    k, dt, diag = 0, run.sample_time_s, records.diagnostics
+    mass = float(aircraft.params[AL.P_MASS])
+    return (
+        (_control, (k, dt, controller, fuel, drivetrain.params, engine.fuel_flow0, work, bus)),
+        (_fly_pilot, (k, run, mission, pilot, aircraft, work, bus)),
+        (_predict, (predictor, bus, work.hidden)),
+        (_sense, (k, dt, sensors, mass, work.out2, bus)),
+        (_reference, (k, dt, mission, bus)),
+        (_record, (k, dt, float(drivetrain.state[DRIVE_ENERGY]), bus, records, work.energy)),
+        (_check, (aircraft.state, drivetrain, engine, work.engine_out)),
+        (_start, (run, aircraft, engine, drivetrain, fuel, sensors, work, bus, diag)),
+        (_advance_plant, (
+            run, aircraft, engine, drivetrain, fuel, sensors, lags, speeds, work, bus, diag,
+        )),
+    )  # fmt: skip

@@ -50,7 +50,7 @@ from chase.engine.steady import steady
 from chase.errors import ChaseError, ConvergenceError, EnvelopeError
 from chase.laws import REFERENCE
 from chase.linalg import serial_blas
-from chase.sim import loop
+from chase.sim import loop, warmup
 from chase.sim import run as _run
 from chase.sim.pilot import (
     PilotTables,
@@ -453,8 +453,10 @@ class Platform:
 
         The options are those of :meth:`prepare` (``plant_step_s``, ``engine_substeps``,
         ``duration_s``, ``noise``, ``noise_seed``, ``control``, ``predictor``); the run is
-        :meth:`prepare` then :meth:`run`.
+        :meth:`prepare` then :meth:`run`. A first flight with an empty compile cache
+        compiles the loop's steps in a second process meanwhile (:mod:`chase.sim.warmup`).
         """
+        warmup.start()
         return self.run(self.prepare(scenario, law_alias(law, controller), estimator, **options))
 
 

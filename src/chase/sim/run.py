@@ -39,7 +39,7 @@ from chase.errors import ChaseError, ConvergenceError, EnvelopeError
 from chase.laws import REFERENCE
 from chase.sensors import N_SENSED, RATE_TAPS, RATE_WEIGHTS, noise_samples
 from chase.sensors import noise_sd as sensor_noise_sd
-from chase.sim import bundles, loop
+from chase.sim import bundles, loop, warmup
 from chase.sim.fuel import N_FUEL_STATE
 from chase.sim.pilot import (
     CMD_ALT,
@@ -563,9 +563,12 @@ def run(
     # compile (or load from the cache) outside the timing: a run of zero samples, once per
     # process
     t_compile = time.perf_counter()
-    if not loop.run_platform.signatures:
+    if not loop.fly_samples.signatures:
         warm = args.fresh()._replace(run=args.run._replace(n_samples=0))
-        loop.run_platform(*warm, empty_records(0))
+        # a first run with an empty cache: the loop's steps shared with a second process
+        # (chase.sim.warmup), then the loop itself
+        warmup.finish(warm_arguments := (*warm, empty_records(0)))
+        loop.run_platform(*warm_arguments)
     t_compile = time.perf_counter() - t_compile
     wall = time.perf_counter()
     scenario = prepared.scenario
