@@ -49,9 +49,11 @@ def _predictor_arg(plat, predictor: str | None) -> dict:
     return {"predictor": PowerPredictor.load(predictor, platform=plat.name)}
 
 
-#: the first-run compile CPU time of a simulation on the project's machine kind (2 cores,
-#: shared: 50-57 s measured), from ``python benchmarks/run.py coldstart`` [s]
-TYPICAL_COMPILE_S = 50.0
+#: the first-run compile CPU time of a simulation in the command's own process on the project's
+#: machine kind (2 cores: about 35 s of the 60-65 s measured in all, the loop's steps compiled
+#: by a second process meanwhile, chase.sim.warmup), from ``python benchmarks/run.py coldstart``
+#: and its wall time [s]
+TYPICAL_COMPILE_S = 35.0
 
 
 def _platform(scenario_cfg, platform: str | None):

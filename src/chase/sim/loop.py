@@ -70,8 +70,8 @@ one compiled step each:
 Each step is its own compiled function (:func:`step_calls`), called by :func:`fly_samples`; their
 own helpers are inlined into them (``inline="always"``). As separate kernels the steps can be
 compiled in parallel processes that fill the one cache (:mod:`chase.sim.warmup`); passing their
-bundles costs the mission about 3 % of its speed against one body inlined whole (measured, docs/
-performance.md).
+bundles costs the mission no speed that alternated runs can tell from one body inlined whole
+(docs/performance.md).
 
 Status codes returned (:func:`_check`): 0 finished; 1 a state became non-finite; 2 the altitude
 left 0–20 km; 3 the rotor speed fell below 50 % or rose above 130 %; 4 the engine's gas-path

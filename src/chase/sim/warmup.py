@@ -127,13 +127,15 @@ def compile_steps(arguments, order, folder: str | None = None) -> None:
 
 def _wanted() -> bool:
     """A second process helps: the loop is not cached, it is not switched off, this process
-    may use two cores and is a command's own, not a worker of a cluster (which shares the
-    cores with its siblings already)."""
+    may use two cores and is a command's own, not a worker of a cluster or of a parallel test
+    run (which shares the cores with its siblings already)."""
     import multiprocessing
 
     from chase.sim import loop
 
     if os.environ.get(ENV_PROCESSES, "").strip() == "1" or multiprocessing.parent_process():
+        return False
+    if os.environ.get("PYTEST_XDIST_WORKER"):  # a parallel test run's worker: the same
         return False
     try:
         cores = len(os.sched_getaffinity(0))
