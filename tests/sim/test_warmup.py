@@ -80,3 +80,21 @@ def test_no_second_process_when_switched_off_or_warm(monkeypatch, platform):
     assert warmup.start() is False
     assert warmup._STATE["helper"] is None
     warmup.finish(warmup.placeholder_arguments())  # nothing to finish: compiles nothing
+
+
+def test_the_second_process_takes_what_is_left(tmp_path):
+    """The second process as launched: it claims and compiles (here: loads from the cache) the
+    steps not yet taken, leaves the taken ones, and exits cleanly."""
+    import subprocess
+    import sys
+
+    left = "_check"
+    for name in warmup.HELPER_ORDER:
+        if name != left:
+            assert warmup._claim(str(tmp_path), name)
+    done = subprocess.run(
+        [sys.executable, "-P", "-m", "chase.sim.warmup", str(tmp_path)],
+        capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(warmup.HELPER_ORDER)

@@ -56,6 +56,8 @@ def placeholder_arguments() -> tuple:
     def z(*shape):
         return np.zeros(shape)
 
+    # only the types count; the arrays the steps' argument lists index have their layouts' lengths
+
     run = bundles.Run(0, 0.025, 1, 1, 0.0, 0, 1, z(loop.N_TOL))
     aircraft = bundles.Aircraft(
         z(AL.N_STATE), z(AL.N_PARAMS), z(AL.N_CONTROL), z(AL.N_OUT), 0,
@@ -153,20 +155,25 @@ def start() -> bool:
     try:
         if not _wanted():
             return False
-        folder = tempfile.mkdtemp(prefix="chase-compile-")
         package_root = str(Path(__file__).resolve().parents[2])
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(
             p for p in (package_root, env.get("PYTHONPATH", "")) if p
         )
+        folder = tempfile.mkdtemp(prefix="chase-compile-")
+        try:
+            # -P: this CHASE, never a folder named chase in the working directory
+            _STATE["helper"] = subprocess.Popen(
+                [sys.executable, "-P", "-m", "chase.sim.warmup", folder],
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL,
+                env=env,
+            )
+        except Exception:
+            shutil.rmtree(folder, ignore_errors=True)
+            raise
         _STATE["folder"] = folder
-        _STATE["helper"] = subprocess.Popen(
-            [sys.executable, "-m", "chase.sim.warmup", folder],
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-            env=env,
-        )
     except Exception:
         return False
     atexit.register(_stop)
@@ -187,18 +194,21 @@ def finish(arguments, timeout_s: float = JOIN_S) -> None:
     except subprocess.TimeoutExpired:
         _stop()
     finally:
-        _STATE["helper"] = None
         shutil.rmtree(folder, ignore_errors=True)
+        _STATE["helper"] = _STATE["folder"] = None
 
 
 def _stop() -> None:
-    helper = _STATE["helper"]
+    """Stop the second process if it still runs (this one ends first) and remove the claims."""
+    helper, folder = _STATE["helper"], _STATE["folder"]
     if helper is not None and helper.poll() is None:
-        helper.terminate()
+        helper.terminate()  # numba renames each cache entry into place: none is left half-written
         try:
             helper.wait(10.0)
         except subprocess.TimeoutExpired:
             helper.kill()
+    if folder is not None:
+        shutil.rmtree(folder, ignore_errors=True)
 
 
 if __name__ == "__main__":
