@@ -34,7 +34,7 @@ TEST_COMMAND = (
     "<!-- test-command -->\n"
     "```bash\n"
     "python3 -m venv .venv && . .venv/bin/activate && "
-    'pip install -e ".[test]" && python -m pytest\n'
+    'pip install -e ".[test]" && python -m pytest -n 2\n'
     "```\n"
     "<!-- /test-command -->\n"
 )
