@@ -1,7 +1,7 @@
 """The packages are layered as the README's map says: no package imports one above it.
 
 Bottom up: the base modules (units, errors, tables, linalg, atmosphere, io, results, signals,
-sensors, laws)
+sensors, laws, compile_process)
 → control → config → engine, drivetrain → aircraft → prediction → sim → batch → studies →
 report → cli. Imports under ``if TYPE_CHECKING:`` are annotations only and do not count.
 """
@@ -15,7 +15,7 @@ import chase
 
 SRC = Path(chase.__file__).parent
 BASE = ("units", "errors", "tables", "linalg", "atmosphere", "io", "results", "signals", "sensors",
-        "laws")  # fmt: skip
+        "laws", "compile_process")  # fmt: skip
 LAYERS = (
     BASE,
     ("control",),

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numba
 import pytest
 
+from chase import compile_process
 from chase.sim import loop, warmup
 from chase.sim.run import empty_records
 
@@ -72,29 +73,53 @@ def test_each_step_is_compiled_by_one_process(tmp_path, monkeypatch):
 
 
 def test_no_second_process_when_switched_off_or_warm(monkeypatch, platform):
-    monkeypatch.setenv(warmup.ENV_PROCESSES, "1")
-    assert warmup.start() is False
-    monkeypatch.delenv(warmup.ENV_PROCESSES)
+    monkeypatch.setenv(compile_process.ENV_PROCESSES, "1")
+    assert not compile_process.allowed()
+    monkeypatch.delenv(compile_process.ENV_PROCESSES)
+    monkeypatch.setenv("PYTEST_XDIST_WORKER", "gw0")
+    assert not compile_process.allowed()
+    monkeypatch.delenv("PYTEST_XDIST_WORKER")
     platform.simulate("paper-mission", duration_s=0.1)  # the loop compiled in this process
     assert loop.fly_samples.signatures
     assert warmup.start() is False
-    assert warmup._STATE["helper"] is None
+    assert compile_process.running() == (None, None)
     warmup.finish(warmup.placeholder_arguments())  # nothing to finish: compiles nothing
 
 
-def test_the_second_process_takes_what_is_left(tmp_path):
-    """The second process as launched: it claims and compiles (here: loads from the cache) the
-    steps not yet taken, leaves the taken ones, and exits cleanly."""
+def test_the_early_launch_looks_for_the_loops_index(tmp_path, monkeypatch):
+    """Before any import the command looks for the loop's index by name where numba keeps
+    CHASE's cache; it launches nothing for a command that does not fly, or when one is there."""
+    monkeypatch.setattr(compile_process, "_PACKAGE", tmp_path / "chase")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
+    (tmp_path / "cache").mkdir()
+    assert not compile_process.loop_index_found()
+    launched = []
+    monkeypatch.setattr(compile_process, "launch", lambda: launched.append(True))
+    monkeypatch.setattr(compile_process, "allowed", lambda: True)
+    compile_process.launch_for_first_flight(["engine", "steady", "--power-kw", "800"])
+    assert launched == []
+    compile_process.launch_for_first_flight(["--debug", "sim", "simulate", "--json"])
+    assert launched == [True]
+    index = tmp_path / "cache" / "work" / "src" / "chase" / "sim" / "loop.fly_samples-9.py311.nbi"
+    index.parent.mkdir(parents=True)
+    index.write_bytes(b"")
+    assert compile_process.loop_index_found()
+    compile_process.launch_for_first_flight(["sim", "compare"])
+    assert launched == [True]
+
+
+def test_the_second_process_leaves_a_cached_loop(tmp_path, platform):
+    """The second process as launched, when the loop is in the cache already (an early launch
+    looks at file names only): it takes no step and exits cleanly."""
     import subprocess
     import sys
 
-    left = "_check"
-    for name in warmup.HELPER_ORDER:
-        if name != left:
-            assert warmup._claim(str(tmp_path), name)
+    platform.simulate("paper-mission", duration_s=0.1)  # the loop compiled and cached
+    assert warmup._cached(loop.fly_samples)
     done = subprocess.run(
         [sys.executable, "-P", "-m", "chase.sim.warmup", str(tmp_path)],
         capture_output=True, text=True, timeout=300,
     )  # fmt: skip
     assert done.returncode == 0, done.stderr
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(warmup.HELPER_ORDER)
+    assert list(tmp_path.iterdir()) == []

@@ -5,10 +5,10 @@ another (numba types and lowers each before LLVM optimises it): about a minute o
 2-core machine kind, about half of it the loop's own steps (:func:`chase.sim.loop.step_calls`),
 half the platform's set-up (the engine's steady state, the aircraft's trim) the flight needs
 first. The steps do not need the set-up's numbers, only the types of the loop's arguments; so,
-when the cache is cold, :func:`start` launches a second process that compiles the steps for the
-types of :func:`placeholder_arguments` while this one sets the platform up, both writing to the
-one cache (numba writes each entry to a new file and renames it into place, so neither reads
-half of one).
+when the cache is cold, a second process (launched by :mod:`chase.compile_process`: before
+its imports by a command that flies, else by :func:`start`) compiles the steps for the types of
+:func:`placeholder_arguments` while this one sets the platform up, both writing to the one cache
+(numba writes each entry to a new file and renames it into place, so neither reads half of one).
 
 The second process takes the steps in :data:`HELPER_ORDER`: the plant's advance first, whose
 aircraft derivative the trim here then loads from the cache instead of compiling it. After its
@@ -18,29 +18,19 @@ process is let finish, and the loop's own compile loads the steps from the cache
 
 Nothing here can change a result: the same kernels are compiled for the same types, in one
 process or two. ``CHASE_COMPILE_PROCESSES=1`` keeps the compile in one process; a machine with
-one core, or a cluster's worker (:mod:`chase.batch`), does not start the second.
+one core, a cluster's worker (:mod:`chase.batch`) or a parallel test run's does not start the
+second.
 """
 
 from __future__ import annotations
 
-import atexit
 import os
-import shutil
-import subprocess
 import sys
-import tempfile
-from pathlib import Path
 
 import numpy as np
 
+from chase import compile_process
 from chase.sim import bundles
-
-#: environment variable: ``1`` compiles in one process only
-ENV_PROCESSES = "CHASE_COMPILE_PROCESSES"
-#: longest wait of the first process for the second before it compiles the loop itself [s]
-JOIN_S = 300.0
-
-_STATE: dict = {"helper": None, "folder": None}
 
 
 def placeholder_arguments() -> tuple:
@@ -127,89 +117,44 @@ def compile_steps(arguments, order, folder: str | None = None) -> None:
             dispatcher.compile(signature(args))
 
 
-def _wanted() -> bool:
-    """A second process helps: the loop is not cached, it is not switched off, this process
-    may use two cores and is a command's own, not a worker of a cluster or of a parallel test
-    run (which shares the cores with its siblings already)."""
-    import multiprocessing
-
+def start() -> bool:
+    """Launch the second process if the loop's compile is ahead (its machine code not in the
+    cache for its current source) and one may help (:func:`chase.compile_process.allowed`);
+    returns whether one runs. Never raises."""
     from chase.sim import loop
 
-    if os.environ.get(ENV_PROCESSES, "").strip() == "1" or multiprocessing.parent_process():
-        return False
-    if os.environ.get("PYTEST_XDIST_WORKER"):  # a parallel test run's worker: the same
-        return False
     try:
-        cores = len(os.sched_getaffinity(0))
-    except AttributeError:  # not on Linux
-        cores = os.cpu_count() or 1
-    return cores >= 2 and not loop.fly_samples.signatures and not _cached(loop.fly_samples)
-
-
-def start() -> bool:
-    """Launch the second process if the loop's compile is ahead and one would help (the
-    module docstring); returns whether one runs. Never raises: a compile in one process is
-    the fallback."""
-    if _STATE["helper"] is not None:
-        return True
-    try:
-        if not _wanted():
+        if compile_process.running()[0] is not None:
+            return True
+        if loop.fly_samples.signatures or _cached(loop.fly_samples):
             return False
-        package_root = str(Path(__file__).resolve().parents[2])
-        env = dict(os.environ)
-        env["PYTHONPATH"] = os.pathsep.join(
-            p for p in (package_root, env.get("PYTHONPATH", "")) if p
-        )
-        folder = tempfile.mkdtemp(prefix="chase-compile-")
-        try:
-            # -P: this CHASE, never a folder named chase in the working directory
-            _STATE["helper"] = subprocess.Popen(
-                [sys.executable, "-P", "-m", "chase.sim.warmup", folder],
-                stdin=subprocess.DEVNULL,
-                stdout=subprocess.DEVNULL,
-                stderr=subprocess.DEVNULL,
-                env=env,
-            )
-        except Exception:
-            shutil.rmtree(folder, ignore_errors=True)
-            raise
-        _STATE["folder"] = folder
+        return compile_process.allowed() and compile_process.launch()
     except Exception:
         return False
-    atexit.register(_stop)
-    return True
 
 
-def finish(arguments, timeout_s: float = JOIN_S) -> None:
+def finish(arguments, timeout_s: float = compile_process.JOIN_S) -> None:
     """Before the loop is compiled: compile the steps the second process has not taken, for
     the types of ``arguments`` (those of :func:`chase.sim.loop.run_platform`), then let it
     finish (at most ``timeout_s``; then it is stopped and the loop's compile does what is
     missing). Nothing without a second process."""
-    helper, folder = _STATE["helper"], _STATE["folder"]
+    helper, folder = compile_process.running()
     if helper is None:
         return
     try:
         compile_steps(arguments, reversed(HELPER_ORDER), folder)
-        helper.wait(timeout_s)
-    except subprocess.TimeoutExpired:
-        _stop()
     finally:
-        shutil.rmtree(folder, ignore_errors=True)
-        _STATE["helper"] = _STATE["folder"] = None
+        compile_process.join(timeout_s)
 
 
-def _stop() -> None:
-    """Stop the second process if it still runs (this one ends first) and remove the claims."""
-    helper, folder = _STATE["helper"], _STATE["folder"]
-    if helper is not None and helper.poll() is None:
-        helper.terminate()  # numba renames each cache entry into place: none is left half-written
-        try:
-            helper.wait(10.0)
-        except subprocess.TimeoutExpired:
-            helper.kill()
-    if folder is not None:
-        shutil.rmtree(folder, ignore_errors=True)
+def _main(folder: str | None) -> None:
+    """The second process: the steps in :data:`HELPER_ORDER`, unless the loop is cached
+    already (a launch before the command's imports looks at file names only)."""
+    from chase.sim import loop
+
+    if not _cached(loop.fly_samples):
+        compile_steps(placeholder_arguments(), HELPER_ORDER, folder)
 
 
 if __name__ == "__main__":
-    compile_steps(placeholder_arguments(), HELPER_ORDER, sys.argv[1] if len(sys.argv) > 1 else None)
+    _main(sys.argv[1] if len(sys.argv) > 1 else None)
