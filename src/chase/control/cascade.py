@@ -49,6 +49,7 @@ from __future__ import annotations
 import math
 
 import numba
+import numpy as np
 
 from chase.control.estimators import fir_push, fir_reset
 from chase.control.feedforward import feedforward, feedforward_reset
@@ -142,6 +143,9 @@ from chase.control.pid import back_calculate, filtered_derivative, integrate, in
 #: ISA sea-level total temperature and pressure the corrections refer to [K], [Pa]
 _T_REF = 288.15
 _P_REF = 101325.0
+#: the feedforward's ``advance`` flag: hold the law's states (the reset) or advance them (a
+#: sample); numpy booleans, so that numba compiles one feedforward for both, not one per constant
+_HOLD, _ADVANCE = np.bool_(False), np.bool_(True)
 
 
 @numba.njit(cache=True, _nrt=False)
@@ -193,7 +197,7 @@ def controller_reset(params, ff_params, law, law_data, state, inputs, fuel_flow)
         state[i] = 0.0
     feedforward_reset(law, inputs, ff_params, law_data, state)
     ndot_ff, wf_ff = feedforward(
-        law, inputs, ff_params, law_data, state, params[P_SAMPLE_TIME], False
+        law, inputs, ff_params, law_data, state, params[P_SAMPLE_TIME], _HOLD
     )
     fir_reset(state, S_EST_BUFFER, inputs[IN_NG_PCT])
     state[S_GOV_INTEGRAL] = -ndot_ff
@@ -254,7 +258,7 @@ def governor_step(params, ff_params, law, law_data, state, inputs, out):
     theta, delta = _inlet_ratios(inputs)
 
     # feedforward (the law's own states advanced)
-    ndot_ff, wf_ff = feedforward(law, inputs, ff_params, law_data, state, dt, True)
+    ndot_ff, wf_ff = feedforward(law, inputs, ff_params, law_data, state, dt, _ADVANCE)
 
     # governor (outer loop)
     error = inputs[IN_NP_REF_PCT] - np_meas

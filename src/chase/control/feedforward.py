@@ -152,6 +152,10 @@ def pack_feedforward(
     return ff
 
 
+#: the channels as np.int64: numba compiles one scheduled_gain for both, not one per constant
+_NDOT, _FUEL = np.int64(CH_NDOT), np.int64(CH_FUEL)
+
+
 @numba.njit(cache=True, _nrt=False)
 def scheduled_gain(ff_params, law, channel, altitude, speed):
     """K(H, Vx) = K0·a(H)·b(Vx) of law code ``law``, channel ``channel`` (``CH_NDOT``,
@@ -159,8 +163,9 @@ def scheduled_gain(ff_params, law, channel, altitude, speed):
     blk = F_GAINS + (law * N_CHANNELS + channel) * GAIN_BLOCK
     nh = int(ff_params[F_GRID_NH])
     nv = int(ff_params[F_GRID_NV])
-    i, wi = locate(ff_params, F_GRID_H, nh, altitude)
-    j, wj = locate(ff_params, F_GRID_V, nv, speed)
+    # starts as np.int64: numba compiles one locate, not one for each constant start
+    i, wi = locate(ff_params, np.int64(F_GRID_H), nh, altitude)
+    j, wj = locate(ff_params, np.int64(F_GRID_V), nv, speed)
     i1 = min(i + 1, nh - 1)
     j1 = min(j + 1, nv - 1)
     fa = blk + G_ALTITUDE
@@ -196,7 +201,7 @@ def feedforward_reset(law, inputs, ff_params, law_data, state):
     elif kind == KIND_INVERSE:
         xn = power_prediction_signals(inputs)[0]
         h, v = inputs[IN_ALTITUDE_M], inputs[IN_FORWARD_SPEED_MPS]
-        ndot = scheduled_gain(ff_params, law, CH_NDOT, h, v) * xn
+        ndot = scheduled_gain(ff_params, law, _NDOT, h, v) * xn
         state[S_LAW] = ff_params[F_LAW_PARAMS + N_LAW_PARAMS * law] * ndot
 
 
@@ -244,13 +249,13 @@ def feedforward(law, inputs, ff_params, law_data, state, dt, advance):
         xw = 0.0
     h = inputs[IN_ALTITUDE_M]
     v = inputs[IN_FORWARD_SPEED_MPS]
-    ndot = 0.0 if xn == 0.0 else scheduled_gain(ff_params, law, CH_NDOT, h, v) * xn
+    ndot = 0.0 if xn == 0.0 else scheduled_gain(ff_params, law, _NDOT, h, v) * xn
     if kind == KIND_INVERSE:
         g = state[S_LAW]
-        wf = scheduled_gain(ff_params, law, CH_FUEL, h, v) * inverse_fuel(inputs, law_data, ndot, g)
+        wf = scheduled_gain(ff_params, law, _FUEL, h, v) * inverse_fuel(inputs, law_data, ndot, g)
         if advance:
             washout = ff_params[F_LAW_PARAMS + N_LAW_PARAMS * law]
             state[S_LAW] = g + dt * (ndot - g / washout)
         return ndot, wf
-    wf = 0.0 if xw == 0.0 else scheduled_gain(ff_params, law, CH_FUEL, h, v) * xw
+    wf = 0.0 if xw == 0.0 else scheduled_gain(ff_params, law, _FUEL, h, v) * xw
     return ndot, wf

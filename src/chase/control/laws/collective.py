@@ -29,7 +29,7 @@ if TYPE_CHECKING:
     from chase.control.laws import NominalGrid
 
 #: datum table column: trim collective [rad]
-DATUM_COLLECTIVE = 0
+DATUM_COLLECTIVE = np.int64(0)  # np.int64: the one grid_value every column's call compiles
 
 
 def datum_table(grid: NominalGrid) -> np.ndarray:

@@ -29,7 +29,8 @@ from chase.control.layout import IN_ALTITUDE_M, IN_FORWARD_SPEED_MPS, IN_INLET_P
 
 #: columns of the law's table: the spool's time constant [s], its corrected fuel gain
 #: Kg·δ2 [%/(kg/s)]
-TIME_CONSTANT, CORRECTED_FUEL_GAIN = 0, 1
+#: (np.int64, not int: numba compiles one grid_value for every column, not one per constant)
+TIME_CONSTANT, CORRECTED_FUEL_GAIN = np.int64(0), np.int64(1)
 P_SEA_LEVEL_PA = 101325.0
 
 

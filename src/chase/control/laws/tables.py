@@ -68,7 +68,8 @@ def grid_value(table, column, altitude, speed):
     nh = int(table[GRID_NH])
     nv = int(table[GRID_NV])
     nc = int(table[GRID_NCOL])
-    i, wi = locate(table, GRID_HEADER, nh, altitude)
+    # the start as np.int64: numba compiles one locate, not one for each constant start
+    i, wi = locate(table, np.int64(GRID_HEADER), nh, altitude)
     j, wj = locate(table, GRID_HEADER + nh, nv, speed)
     i1 = min(i + 1, nh - 1)
     j1 = min(j + 1, nv - 1)

@@ -50,7 +50,8 @@ if TYPE_CHECKING:
 KIND_GROUND, KIND_SCHEDULED = 0.0, 1.0
 #: columns of the scheduled table's grid: trim torque at the rotor shaft [N·m], its slopes with
 #: collective and propeller pitch [N·m/rad], the trim collective and propeller pitch [rad]
-TQ_TORQUE, TQ_SLOPE, TQ_THETA0, TQ_SLOPE_P, TQ_THETAP = range(5)
+#: (np.int64, not int: numba compiles one grid_value for every column, not one per constant)
+TQ_TORQUE, TQ_SLOPE, TQ_THETA0, TQ_SLOPE_P, TQ_THETAP = (np.int64(i) for i in range(5))
 #: Np [rad/s] below which the law is inactive (no division by a stopped shaft)
 NP_MIN_RADPS = 1.0
 
