@@ -43,6 +43,15 @@ def allowed() -> bool:
     return cores >= 2
 
 
+def cached(dispatcher) -> bool | None:
+    """Whether numba's cache holds machine code of the numba dispatcher ``dispatcher`` for its
+    current source; None where numba's private cache attributes are not there (cannot tell)."""
+    try:
+        return bool(dispatcher._cache._cache_file._load_index())
+    except Exception:
+        return None
+
+
 def loop_index_found() -> bool:
     """Whether numba's cache holds an index of the loop's machine code where CHASE's cache is
     kept (``NUMBA_CACHE_DIR``'s tree, the package's ``__pycache__``, the user's numba cache):
@@ -96,7 +105,6 @@ def launch() -> bool:
         _STATE["folder"] = folder
     except Exception:
         return False
-    atexit.register(stop)
     return True
 
 
@@ -130,3 +138,6 @@ def stop() -> None:
     if folder is not None:
         shutil.rmtree(folder, ignore_errors=True)
     _STATE["helper"] = _STATE["folder"] = None
+
+
+atexit.register(stop)  # a second process never outlives the command

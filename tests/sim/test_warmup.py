@@ -116,7 +116,7 @@ def test_the_second_process_leaves_a_cached_loop(tmp_path, platform):
     import sys
 
     platform.simulate("paper-mission", duration_s=0.1)  # the loop compiled and cached
-    assert warmup._cached(loop.fly_samples)
+    assert compile_process.cached(loop.fly_samples)
     done = subprocess.run(
         [sys.executable, "-P", "-m", "chase.sim.warmup", str(tmp_path)],
         capture_output=True, text=True, timeout=300,

@@ -145,11 +145,12 @@ def announce_compile(kernels, typical_s: float) -> None:
     """
     if _ANNOUNCED["done"]:
         return
-    try:
-        cold = any(not k._cache._cache_file._load_index() for k in kernels)
-    except Exception:  # a notice must never stop a command
+    from chase.compile_process import cached
+
+    states = [cached(k) for k in kernels]
+    if None in states:  # cannot tell: a notice must never stop a command
         return
-    if cold:
+    if not all(states):
         _ANNOUNCED["done"] = True
         eprint(
             f"compiling CHASE's numerical kernels for this machine: a one-time step after "

@@ -75,15 +75,6 @@ def signature(arguments) -> tuple:
     return tuple(numba.typeof(a) for a in arguments)
 
 
-def _cached(dispatcher) -> bool:
-    """Whether ``dispatcher`` has machine code in the cache for its current source (numba's
-    private cache attributes; False where they are not there)."""
-    try:
-        return bool(dispatcher._cache._cache_file._load_index())
-    except Exception:
-        return False
-
-
 #: the order the second process takes the steps in (:func:`chase.sim.loop.step_calls` names):
 #: the plant's advance first, which compiles the aircraft derivative the trim of this process
 #: will then find in the cache; this process takes them the other way round after its set-up
@@ -126,7 +117,7 @@ def start() -> bool:
     try:
         if compile_process.running()[0] is not None:
             return True
-        if loop.fly_samples.signatures or _cached(loop.fly_samples):
+        if loop.fly_samples.signatures or compile_process.cached(loop.fly_samples):
             return False
         return compile_process.allowed() and compile_process.launch()
     except Exception:
@@ -152,7 +143,7 @@ def _main(folder: str | None) -> None:
     already (a launch before the command's imports looks at file names only)."""
     from chase.sim import loop
 
-    if not _cached(loop.fly_samples):
+    if not compile_process.cached(loop.fly_samples):
         compile_steps(placeholder_arguments(), HELPER_ORDER, folder)
 
 
